@@ -1,0 +1,77 @@
+# phongcl: OpenCL Phong renderer. Top-level build: options, dependencies, the core library, the CLI and the tests.
+cmake_minimum_required(VERSION 3.20)
+project(phongcl VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PHONGCL_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(OpenCL REQUIRED)
+find_package(glm REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Debian 12's OpenImageIO target lists /usr/include/opencv4, which does not exist: drop it (DESIGN.md).
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_inc)
+  list(FILTER _oiio_inc EXCLUDE REGEX "opencv4")
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+endif()
+
+# The git commit goes into --stats "version".
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE PHONGCL_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT PHONGCL_GIT_COMMIT)
+  set(PHONGCL_GIT_COMMIT "unknown")
+endif()
+
+# Kernel sources are embedded into the binary as strings keyed by their path below kernels/ (DESIGN.md).
+file(GLOB_RECURSE PHONGCL_KERNEL_FILES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
+set(PHONGCL_EMBED_CPP ${CMAKE_BINARY_DIR}/generated/embedded_kernels.cpp)
+add_custom_command(
+  OUTPUT ${PHONGCL_EMBED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PHONGCL_EMBED_CPP} -DROOT=${CMAKE_SOURCE_DIR}/kernels
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  DEPENDS ${PHONGCL_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  COMMENT "Embedding OpenCL kernels")
+
+file(GLOB_RECURSE PHONGCL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp)
+list(REMOVE_ITEM PHONGCL_CORE_SOURCES ${CMAKE_SOURCE_DIR}/host/main.cpp)
+add_library(phongcl_core STATIC ${PHONGCL_CORE_SOURCES} ${PHONGCL_EMBED_CPP})
+target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
+target_compile_definitions(phongcl_core PUBLIC
+  CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=200 CL_HPP_ENABLE_EXCEPTIONS
+  GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL _USE_MATH_DEFINES
+  PHONGCL_GIT_COMMIT="${PHONGCL_GIT_COMMIT}" PHONGCL_VERSION="${PROJECT_VERSION}"
+  PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(phongcl_core PUBLIC -Wall -Wextra -fno-math-errno)
+target_link_libraries(phongcl_core PUBLIC OpenCL::OpenCL glm::glm OpenMeshCore OpenMeshTools
+                      OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(phongcl host/main.cpp)
+target_link_libraries(phongcl PRIVATE phongcl_core CLI11::CLI11)
+set_target_properties(phongcl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(PHONGCL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE PHONGCL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(phongcl_tests ${PHONGCL_TEST_SOURCES})
+  target_link_libraries(phongcl_tests PRIVATE phongcl_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(phongcl_tests PRIVATE
+    PHONGCL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+    PHONGCL_BINARY="$<TARGET_FILE:phongcl>")
+  add_dependencies(phongcl_tests phongcl)
+  include(GoogleTest)
+  gtest_discover_tests(phongcl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endif()

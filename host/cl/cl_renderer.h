@@ -1,0 +1,66 @@
+// The OpenCL side of phongcl: device choice, program build (specialised by -D, cached per option set), buffers and
+// the wavefront launches (primary_hits, gouraud_vertices, shade). No OpenCL type leaves this module.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "image/image.h"
+#include "render/packed_scene.h"
+#include "render/render_stats.h"
+
+namespace phongcl {
+
+struct DeviceSelection {
+  std::string platform;  // index or name substring; empty: the first platform with a device
+  std::string device;    // index or name substring; empty: the first device
+};
+
+struct LaunchOptions {
+  int local_x = 8, local_y = 8;  // explicit local size (DESIGN.md: PoCL load balance)
+  int band_rows = 64;            // rows per shade launch (progress and interrupt granularity)
+  bool progress = false;         // progress line on stderr (renders longer than a second)
+};
+
+// "phongcl devices": every platform and device, one line each.
+std::string list_devices();
+
+struct TraceResult {
+  std::vector<float> t;              // -1 for a miss
+  std::vector<std::uint32_t> triangle;  // BVH-order index; ~0u for a miss
+  std::vector<std::uint8_t> any;
+};
+
+class ClRenderer {
+ public:
+  explicit ClRenderer(const DeviceSelection& selection = {},
+                      std::optional<std::filesystem::path> kernel_dir = std::nullopt);
+  ~ClRenderer();
+  ClRenderer(const ClRenderer&) = delete;
+  ClRenderer& operator=(const ClRenderer&) = delete;
+
+  std::string device_name() const;
+  std::string platform_name() const;
+  std::string platform_version() const;
+
+  // Builds (or fetches from the cache) the program for these features; returns the seconds it took.
+  double prepare(const KernelFeatures& features);
+  Image render(const PackedScene& scene, const LaunchOptions& options, RenderStats& stats);
+
+  // Device test hooks.
+  std::vector<unsigned> layout_probe();
+  TraceResult trace_rays(const std::vector<PclBvhNode>& nodes, const std::vector<glm::vec4>& tri_verts,
+                         const std::vector<glm::vec4>& origins_tmax, const std::vector<glm::vec4>& dirs);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace phongcl

@@ -1,0 +1,15 @@
+// Image output and input through OpenImageIO (SCENE_FORMAT.md "Output"): 8-bit formats (PNG, JPEG, ...) store
+// round(255 * srgb(clamp(v, 0, 1))); EXR and TIFF store linear 32-bit floats; HDR stores RGBE. Writes go to a
+// temporary name in the same folder and are renamed, so a failure leaves no output file.
+#pragma once
+#include <filesystem>
+
+#include "image/image.h"
+
+namespace phongcl {
+
+void write_image(const Image& image, const std::filesystem::path& file);  // InputError on failure
+Image read_image(const std::filesystem::path& file);                      // linear RGB; 8-bit inputs decoded from sRGB
+float srgb_encode(float linear);  // the contract's srgb(), no clamp
+
+}  // namespace phongcl

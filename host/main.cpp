@@ -1,0 +1,184 @@
+// phongcl CLI: subcommands render, devices (issue 2). Parses arguments, calls the library, and is the one place
+// that catches errors and maps them to exit codes (core/error.h).
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "cl/cl_renderer.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "image/image_compare.h"
+#include "image/image_io.h"
+#include "reference/reference_renderer.h"
+#include "render/prepared_scene.h"
+#include "render/stats_json.h"
+
+namespace phongcl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct RenderArgs {
+  std::string scene, output, stats, reference, platform, device, kernel_dir, sampling, local_size = "8x8";
+  int width = 0, height = 0;
+  long long samples = 0;
+  bool quiet = false, oracle = false;
+};
+
+Sampling parse_sampling(const std::string& s) {
+  for (Sampling p : {Sampling::grid, Sampling::stratified, Sampling::random, Sampling::halton, Sampling::sobol})
+    if (s == to_string(p)) return p;
+  throw UsageError("--sampling: expected grid, stratified, random, halton or sobol, got '" + s + "'");
+}
+
+void parse_local_size(const std::string& s, LaunchOptions& opt) {
+  int x = 0, y = 0;
+  char sep = 0;
+  std::istringstream in(s);
+  if (!(in >> x >> sep >> y) || sep != 'x' || x <= 0 || y <= 0 || x * y > 4096)
+    throw UsageError("--local-size: expected WxH, e.g. 8x8, got '" + s + "'");
+  opt.local_x = x;
+  opt.local_y = y;
+}
+
+int run_render(const RenderArgs& a, const std::string& command) {
+  const auto t0 = Clock::now();
+  SceneOverrides ov;
+  if (a.width < 0 || a.width > 16384 || a.height < 0 || a.height > 16384)
+    throw UsageError("--width/--height: expected 1 ... 16384");
+  ov.width = a.width;
+  ov.height = a.height;
+  if (a.samples < 0 || a.samples > 16777216) throw UsageError("--samples: expected 1 ... 16777216");
+  ov.samples = static_cast<std::uint32_t>(a.samples);
+  if (!a.sampling.empty()) {
+    ov.has_sampling = true;
+    ov.sampling = parse_sampling(a.sampling);
+  }
+  LaunchOptions launch;
+  parse_local_size(a.local_size, launch);
+  launch.progress = !a.quiet;
+
+  // The reference image is read first, so a bad path fails before the render.
+  std::optional<Image> reference;
+  if (!a.reference.empty()) reference = read_image(a.reference);
+
+  PreparedScene prepared = prepare_scene(a.scene, ov);
+  std::optional<std::filesystem::path> kdir;
+  if (!a.kernel_dir.empty()) kdir = a.kernel_dir;
+  ClRenderer renderer(DeviceSelection{a.platform, a.device}, kdir);
+
+  StatsReport report;
+  report.command = command;
+  RenderStats& st = report.stats;
+  st.seconds = prepared.seconds;
+  st.device = renderer.device_name();
+  st.platform = renderer.platform_name();
+  st.platform_version = renderer.platform_version();
+  st.defines = prepared.packed.features.defines();
+  st.triangles = prepared.geometry.triangles.size();
+  st.point_lights = prepared.lights.samples.size();
+  report.samples_used = prepared.lights.samples_used;
+  report.width = prepared.scene.camera.width;
+  report.height = prepared.scene.camera.height;
+
+  st.seconds.build_kernels = renderer.prepare(prepared.packed.features);
+  Image image = renderer.render(prepared.packed, launch, st);
+
+  if (reference) {
+    report.reference_error = compare_images(image, *reference);
+    if (!a.quiet)
+      std::printf("reference %s: RMSE %.6g, PSNR %.2f dB, max abs error %.6g at (%d, %d)\n", a.reference.c_str(),
+                  report.reference_error->rmse, report.reference_error->psnr, report.reference_error->max_abs,
+                  report.reference_error->max_x, report.reference_error->max_y);
+  }
+  if (a.oracle) {
+    const auto to = Clock::now();
+    Image oracle = render_reference(prepared.scene, prepared.geometry, prepared.lights);
+    report.oracle_seconds = std::chrono::duration<double>(Clock::now() - to).count();
+    report.oracle_error = compare_images(image, oracle);
+    report.oracle_fraction_within = count_within(image, oracle, 1e-4, 1e-4).fraction_within();
+    if (!a.quiet)
+      std::printf("oracle (double CPU reference, %.2f s): %.4f%% of pixels within 1e-4 + 1e-4|ref|, RMSE %.3g, "
+                  "max abs error %.3g at (%d, %d)\n",
+                  *report.oracle_seconds, 100.0 * *report.oracle_fraction_within, report.oracle_error->rmse,
+                  report.oracle_error->max_abs, report.oracle_error->max_x, report.oracle_error->max_y);
+  }
+  throw_if_interrupted();
+  write_image(image, a.output);
+  st.seconds.total = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (!a.stats.empty()) write_text_file_atomic(a.stats, stats_json(report));
+  if (!a.quiet) {
+    const double rays = static_cast<double>(st.primary_rays + st.shadow_rays);
+    std::printf("%dx%d, %llu point lights, %.3f s, %.2f Mrays/s, wrote %s\n", report.width, report.height,
+                static_cast<unsigned long long>(st.point_lights), st.seconds.render,
+                st.seconds.render > 0 ? rays / st.seconds.render * 1e-6 : 0.0, a.output.c_str());
+  }
+  return exit_ok;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"phongcl: an OpenCL Phong renderer (SCENE_FORMAT.md version 1)"};
+  app.require_subcommand(1);
+  std::string command;
+  for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
+
+  RenderArgs ra;
+  CLI::App* render = app.add_subcommand("render", "render a scene file to an image");
+  render->add_option("scene", ra.scene, "scene file (SCENE_FORMAT.md)")->required();
+  render->add_option("-o,--output", ra.output, "output image (.png, .jpg: sRGB; .exr, .tif, .hdr: linear)")
+      ->required();
+  render->add_option("--width", ra.width, "override the camera width");
+  render->add_option("--height", ra.height, "override the camera height");
+  render->add_option("--samples", ra.samples, "override the sample count of every area and volume light");
+  render->add_option("--sampling", ra.sampling, "override the pattern: grid, stratified, random, halton, sobol");
+  render->add_option("--stats", ra.stats, "write render statistics as JSON");
+  render->add_option("--reference", ra.reference, "compare the linear image with this image (RMSE, PSNR, max)");
+  render->add_flag("--oracle", ra.oracle, "also render with the double-precision CPU reference and compare");
+  render->add_option("--platform", ra.platform, "OpenCL platform: index or name substring");
+  render->add_option("--device", ra.device, "OpenCL device: index or name substring");
+  render->add_option("--local-size", ra.local_size, "work-group size WxH (default 8x8)");
+  render->add_option("--kernel-dir", ra.kernel_dir, "read kernels from this folder instead of the embedded copies");
+  render->add_flag("-q,--quiet", ra.quiet, "print nothing on success");
+
+  CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return exit_usage;
+  }
+  if (*render) {
+    if (ra.width == 0 && render->count("--width")) throw UsageError("--width: expected 1 ... 16384");
+    if (ra.height == 0 && render->count("--height")) throw UsageError("--height: expected 1 ... 16384");
+    if (ra.samples == 0 && render->count("--samples")) throw UsageError("--samples: expected 1 ... 16777216");
+    return run_render(ra, command);
+  }
+  if (*devices) {
+    std::cout << list_devices();
+    return exit_ok;
+  }
+  return exit_usage;
+}
+
+}  // namespace
+}  // namespace phongcl
+
+int main(int argc, char** argv) {
+  phongcl::install_interrupt_handler();
+  try {
+    return phongcl::run(argc, argv);
+  } catch (const phongcl::Error& e) {
+    std::fprintf(stderr, "phongcl: %s\n", e.what());
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "phongcl: internal error: %s\n", e.what());
+    return phongcl::exit_internal;
+  }
+}

@@ -1,0 +1,28 @@
+// The scene-wide kernel specialisation (DESIGN.md "Kernels: embedded, specialised, cached"): which features a scene
+// uses, as -D PHONGCL_X=0|1 defines. Per-object data (material, shading mode) stays data.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "lights/light_samples.h"
+#include "mesh/scene_geometry.h"
+#include "scene/scene.h"
+
+namespace phongcl {
+
+struct KernelFeatures {
+  bool shadows = true;
+  bool blinn = false;
+  bool has_point = false, has_spot = false, has_directional = false, has_emitter = false;
+  bool vertex_colors = false;  // some object uses vertex colours
+  bool gouraud = false;        // some object is gouraud-shaded
+  bool phong_shading = false;  // some object is phong-shaded (needs interpolated normals)
+  bool specular = false;       // some object's material has ks != 0
+
+  std::vector<std::string> defines() const;  // "PHONGCL_SHADOWS=1", ...
+  std::string build_options() const;         // "-D PHONGCL_SHADOWS=1 ..."
+};
+
+KernelFeatures scene_features(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights);
+
+}  // namespace phongcl

@@ -1,0 +1,27 @@
+// Host-side static checks of the struct layout shared with the kernels (kernels/shared/types.h, DESIGN.md "Host and
+// kernels share one struct header"). The device side is checked by the layout_probe kernel in the device tests.
+#include <cstddef>
+
+#include "kernels/shared/types.h"
+#include "render/layout_check.h"
+
+namespace phongcl {
+static_assert(sizeof(PclBvhNode) == 32 && offsetof(PclBvhNode, first) == 12 && offsetof(PclBvhNode, bmax) == 16 &&
+              offsetof(PclBvhNode, count) == 28);
+static_assert(sizeof(PclTriangle) == 16 && offsetof(PclTriangle, object) == 12);
+static_assert(sizeof(PclObject) == 64 && offsetof(PclObject, shininess) == 48 &&
+              offsetof(PclObject, vertex_colors) == 56);
+static_assert(sizeof(PclLight) == 64 && offsetof(PclLight, axis) == 32 && offsetof(PclLight, cos_cutoff) == 48 &&
+              offsetof(PclLight, flags) == 60);
+static_assert(sizeof(PclCamera) == 80 && offsetof(PclCamera, width) == 64);
+static_assert(sizeof(PclHit) == 80 && offsetof(PclHit, triangle) == 64 && offsetof(PclHit, object) == 68);
+
+std::vector<unsigned> expected_layout() {
+  return {sizeof(PclBvhNode),           sizeof(PclTriangle),          sizeof(PclObject),
+          sizeof(PclLight),             sizeof(PclCamera),            sizeof(PclHit),
+          offsetof(PclBvhNode, count),  offsetof(PclObject, shininess), offsetof(PclObject, vertex_colors),
+          offsetof(PclLight, cos_cutoff), offsetof(PclLight, flags),  offsetof(PclCamera, width),
+          offsetof(PclHit, triangle),   offsetof(PclHit, object),     offsetof(PclBvhNode, bmax),
+          offsetof(PclLight, axis)};
+}
+}  // namespace phongcl

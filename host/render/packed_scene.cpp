@@ -1,0 +1,115 @@
+// Packs a prepared scene into kernel buffers (render/packed_scene.h).
+#include "render/packed_scene.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace phongcl {
+namespace {
+
+void store3(float* dst, const glm::dvec3& v) {
+  dst[0] = static_cast<float>(v.x);
+  dst[1] = static_cast<float>(v.y);
+  dst[2] = static_cast<float>(v.z);
+}
+glm::vec4 to_vec4(const glm::dvec3& v) { return glm::vec4(glm::vec3(v), 0.0f); }
+
+}  // namespace
+
+PclCamera pack_camera(const Camera& c) {
+  const glm::dvec3 f = glm::normalize(c.target - c.eye);
+  const glm::dvec3 r = glm::normalize(glm::cross(f, c.up));
+  const glm::dvec3 u = glm::cross(r, f);
+  const double ty = std::tan(glm::radians(c.fov_y) / 2.0);
+  const double tx = ty * c.width / c.height;
+  PclCamera cam{};
+  store3(cam.eye, c.eye);
+  store3(cam.forward, f);
+  store3(cam.right, r * tx);
+  store3(cam.up, u * ty);
+  cam.width = static_cast<pcl_uint>(c.width);
+  cam.height = static_cast<pcl_uint>(c.height);
+  return cam;
+}
+
+std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& g) {
+  std::vector<std::array<glm::vec3, 3>> out(g.triangles.size());
+  for (std::size_t i = 0; i < g.triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) out[i][k] = glm::vec3(g.positions[g.triangles[i][k]]);
+  return out;
+}
+
+PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const ExpandedLights& lights, const Bvh& bvh) {
+  PackedScene p;
+  p.camera = pack_camera(scene.camera);
+  p.features = scene_features(scene, g, lights);
+  p.nodes = bvh.nodes;
+  PHONGCL_CHECK(bvh.triangle_order.size() == g.triangles.size(), "BVH does not cover every triangle");
+
+  p.tri_verts.resize(g.triangles.size() * 3);
+  p.triangles.resize(g.triangles.size());
+  for (std::size_t i = 0; i < bvh.triangle_order.size(); ++i) {
+    const std::uint32_t src = bvh.triangle_order[i];
+    const auto& t = g.triangles[src];
+    for (int k = 0; k < 3; ++k) p.tri_verts[3 * i + k] = glm::vec4(glm::vec3(g.positions[t[k]]), 0.0f);
+    p.triangles[i] = PclTriangle{{t[0], t[1], t[2]}, g.triangle_object[src]};
+  }
+
+  for (const auto& o : g.objects) {
+    const Material& m = scene.materials.at(o.material);
+    PclObject po{};
+    store3(po.ka, m.ka);
+    store3(po.kd, m.kd);
+    store3(po.ks, m.ks);
+    po.shininess = static_cast<float>(m.shininess);
+    po.shading = o.shading == Shading::flat ? PCL_SHADING_FLAT
+                 : o.shading == Shading::gouraud ? PCL_SHADING_GOURAUD : PCL_SHADING_PHONG;
+    po.vertex_colors = o.vertex_colors ? 1u : 0u;
+    p.objects.push_back(po);
+  }
+
+  p.positions.reserve(g.positions.size());
+  for (const auto& v : g.positions) p.positions.push_back(to_vec4(v));
+  if (p.features.phong_shading || p.features.gouraud) {
+    p.normals.reserve(g.normals.size());
+    for (const auto& n : g.normals) p.normals.push_back(to_vec4(n));
+  }
+  if (p.features.vertex_colors) {
+    p.colors.reserve(g.colors.size());
+    for (const auto& c : g.colors) p.colors.push_back(to_vec4(c));
+  }
+
+  if (p.features.gouraud) {
+    p.gouraud_slot.assign(g.positions.size(), ~0u);
+    for (std::size_t oi = 0; oi < g.objects.size(); ++oi) {
+      const ObjectInfo& o = g.objects[oi];
+      if (o.shading != Shading::gouraud) continue;
+      for (std::uint32_t t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t)
+        for (std::uint32_t v : g.triangles[t])
+          if (p.gouraud_slot[v] == ~0u) {
+            p.gouraud_slot[v] = static_cast<std::uint32_t>(p.gouraud_vertices.size());
+            p.gouraud_vertices.push_back(v);
+            p.gouraud_vertex_object.push_back(static_cast<std::uint32_t>(oi));
+          }
+    }
+  }
+
+  p.lights.reserve(lights.samples.size());
+  for (const auto& s : lights.samples) {
+    PclLight l{};
+    store3(l.position, s.position);
+    store3(l.intensity, s.intensity);
+    store3(l.axis, s.axis);
+    l.cos_cutoff = static_cast<float>(s.cos_cutoff);
+    l.cos_inner = static_cast<float>(s.cos_inner);
+    l.kind = static_cast<pcl_uint>(s.kind);
+    l.flags = (s.inverse_square ? PCL_LIGHT_FLAG_INVERSE_SQUARE : 0u) | (s.two_sided ? PCL_LIGHT_FLAG_TWO_SIDED : 0u);
+    p.lights.push_back(l);
+  }
+  p.ambient = to_vec4(scene.render.ambient);
+  p.background = to_vec4(scene.render.background);
+  return p;
+}
+
+}  // namespace phongcl

@@ -1,0 +1,45 @@
+// The scene packed into the flat arrays the kernels read (kernels/shared/types.h): triangles in BVH leaf order,
+// render vertices, per-object materials, light samples, the camera. Only what the scene uses gets a buffer
+// (normals only with phong or gouraud objects, colours only with vertex colours, gouraud lists only with gouraud).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "bvh/bvh.h"
+#include "kernels/shared/types.h"
+#include "lights/light_samples.h"
+#include "mesh/scene_geometry.h"
+#include "render/kernel_features.h"
+#include "scene/scene.h"
+
+namespace phongcl {
+
+struct PackedScene {
+  PclCamera camera{};
+  KernelFeatures features;
+  std::vector<PclBvhNode> nodes;
+  std::vector<glm::vec4> tri_verts;    // 3 per triangle, BVH order
+  std::vector<PclTriangle> triangles;  // BVH order
+  std::vector<PclObject> objects;
+  std::vector<glm::vec4> positions;    // render vertices (world space)
+  std::vector<glm::vec4> normals;      // empty unless phong or gouraud shading is used
+  std::vector<glm::vec4> colors;       // empty unless vertex colours are used
+  std::vector<PclLight> lights;
+  std::vector<std::uint32_t> gouraud_vertices;      // render vertices of gouraud objects
+  std::vector<std::uint32_t> gouraud_vertex_object; // their object
+  std::vector<std::uint32_t> gouraud_slot;          // per render vertex: index into gouraud_vertices (or ~0u)
+  glm::vec4 ambient{0.0f}, background{0.0f};
+};
+
+// The camera of SCENE_FORMAT.md "Camera", computed in double and stored as float.
+PclCamera pack_camera(const Camera& camera);
+
+PackedScene pack_scene(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights,
+                       const Bvh& bvh);
+
+// World-space float triangles in original order (the BVH builder's input).
+std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& geometry);
+
+}  // namespace phongcl

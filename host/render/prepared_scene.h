@@ -1,0 +1,28 @@
+// The host half of the data flow (DESIGN.md): scene file -> Scene -> world geometry with vertex normals -> light
+// samples -> BVH -> packed kernel buffers, each phase timed for --stats.
+#pragma once
+#include <filesystem>
+
+#include "bvh/bvh.h"
+#include "lights/light_samples.h"
+#include "mesh/scene_geometry.h"
+#include "render/packed_scene.h"
+#include "render/render_stats.h"
+#include "scene/scene.h"
+
+namespace phongcl {
+
+struct PreparedScene {
+  Scene scene;
+  SceneGeometry geometry;
+  ExpandedLights lights;
+  Bvh bvh;
+  PackedScene packed;
+  PhaseSeconds seconds;  // load, normals, lights, bvh filled
+};
+
+PreparedScene prepare_scene(const std::filesystem::path& file, const SceneOverrides& overrides);
+// The same from an already read scene (tests build scenes in code).
+PreparedScene prepare_scene(Scene scene);
+
+}  // namespace phongcl

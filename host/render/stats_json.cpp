@@ -1,0 +1,70 @@
+// --stats JSON (render/stats_json.h).
+#include "render/stats_json.h"
+
+#include <fstream>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace phongcl {
+namespace {
+nlohmann::json error_json(const ImageError& e) {
+  return {{"rmse", e.rmse}, {"psnr", e.psnr}, {"max_abs", e.max_abs}, {"mean_abs", e.mean_abs},
+          {"max_at", {e.max_x, e.max_y}}};
+}
+}  // namespace
+
+std::string stats_json(const StatsReport& r) {
+  const RenderStats& s = r.stats;
+  nlohmann::json j;
+  j["version"] = {{"phongcl", PHONGCL_VERSION}, {"commit", PHONGCL_GIT_COMMIT}};
+  j["command"] = r.command;
+  j["device"] = s.device;
+  j["platform"] = s.platform;
+  j["platform_version"] = s.platform_version;
+  j["width"] = r.width;
+  j["height"] = r.height;
+  j["triangles"] = s.triangles;
+  j["point_lights"] = s.point_lights;
+  j["samples_used"] = r.samples_used;
+  j["primary_rays"] = s.primary_rays;
+  j["shadow_rays"] = s.shadow_rays;
+  j["nonfinite_pixels"] = s.nonfinite_pixels;
+  j["defines"] = s.defines;
+  j["seconds"] = {{"load", s.seconds.load},     {"normals", s.seconds.normals},
+                  {"lights", s.seconds.lights}, {"bvh", s.seconds.bvh},
+                  {"build_kernels", s.seconds.build_kernels}, {"render", s.seconds.render},
+                  {"total", s.seconds.total}};
+  const double rays = static_cast<double>(s.primary_rays + s.shadow_rays);
+  j["mrays_per_second"] = s.seconds.render > 0 ? rays / s.seconds.render * 1e-6 : 0.0;
+  j["stage_seconds"] = {{"primary", s.stage_seconds_primary}, {"shade", s.stage_seconds_shade}};
+  if (r.reference_error) j["reference"] = error_json(*r.reference_error);
+  if (r.oracle_error) {
+    j["oracle"] = error_json(*r.oracle_error);
+    if (r.oracle_fraction_within) j["oracle"]["fraction_within_1e-4"] = *r.oracle_fraction_within;
+    if (r.oracle_seconds) j["oracle"]["seconds"] = *r.oracle_seconds;
+  }
+  return j.dump(2) + "\n";
+}
+
+void write_text_file_atomic(const std::filesystem::path& file, const std::string& text) {
+  const std::filesystem::path tmp = file.string() + ".tmp-" + std::to_string(getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out || !(out << text) || !out.flush()) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw InputError(file.string() + ": cannot write");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(file.string() + ": cannot write: " + ec.message());
+  }
+}
+
+}  // namespace phongcl

@@ -1,0 +1,89 @@
+/* Direct lighting of SCENE_FORMAT.md "Shading" and "Lights": for each point-like light sample, the Phong (or
+   Blinn) term kd*I*k/r^2 + ks*I*spec/r^2 with k = N.l, nothing where N.l <= 0, and a shadow ray when shadows are on.
+   Used per pixel (flat, phong) and per vertex (gouraud). */
+
+/* smoothstep of SCENE_FORMAT.md "spot": t^2 (3 - 2t), t = clamp((x - a)/(b - a), 0, 1); a step when a == b. */
+inline float spot_factor(float cos_cutoff, float cos_inner, float c) {
+  if (cos_inner <= cos_cutoff) return (c >= cos_cutoff) ? 1.0f : 0.0f;
+  float t = clamp((c - cos_cutoff) / (cos_inner - cos_cutoff), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+typedef struct {
+  __global const PclBvhNode* nodes;
+  __global const float4* tri_verts;
+  __global const PclLight* lights;
+  uint light_count;
+} SceneRefs;
+
+/* P: surface point; N: unit shading normal (facing the viewer); V: unit view vector; origin_front/back: shadow
+   origins on each side of the surface (front = the side Ng points to); Ng: geometric normal deciding the side.
+   *shadow_rays counts the rays traced. */
+inline float3 direct_lighting(const SceneRefs* s, float3 P, float3 N, float3 Ng, float3 V, float3 origin_front,
+                              float3 origin_back, float3 kd, float3 ks, float shininess, uint* shadow_rays) {
+  float3 acc = (float3)(0.0f);
+  for (uint i = 0; i < s->light_count; ++i) {
+    __global const PclLight* L = &s->lights[i];
+    uint kind = L->kind;
+    float3 I = vload3(0, L->intensity);
+    float3 l;
+    float r2 = 1.0f;
+    float3 lp = vload3(0, L->position);
+#if PHONGCL_HAS_DIRECTIONAL
+    if (kind == PCL_LIGHT_DIRECTIONAL) {
+      l = -vload3(0, L->axis);
+    } else
+#endif
+    {
+      float3 d = lp - P;
+      r2 = dot(d, d);
+      l = d / sqrt(r2);
+    }
+    float k = dot(N, l);
+    if (!(k > 0.0f)) continue;
+#if PHONGCL_HAS_SPOT
+    if (kind == PCL_LIGHT_SPOT) {
+      float f = spot_factor(L->cos_cutoff, L->cos_inner, dot(vload3(0, L->axis), -l));
+      if (f == 0.0f) continue;
+      I *= f;
+    }
+#endif
+#if PHONGCL_HAS_EMITTER
+    if (kind == PCL_LIGHT_EMITTER) {
+      float c = dot(vload3(0, L->axis), -l);
+      c = (L->flags & PCL_LIGHT_FLAG_TWO_SIDED) ? fabs(c) : c;
+      if (!(c > 0.0f)) continue;
+      I *= c;
+    }
+#endif
+    if (L->flags & PCL_LIGHT_FLAG_INVERSE_SQUARE) I /= r2;
+#if PHONGCL_SHADOWS
+    {
+      float3 o = (dot(Ng, l) >= 0.0f) ? origin_front : origin_back;
+      ++*shadow_rays;
+#if PHONGCL_HAS_DIRECTIONAL
+      if (kind == PCL_LIGHT_DIRECTIONAL) {
+        if (trace_any(s->nodes, s->tri_verts, o, l, INFINITY)) continue;
+      } else
+#endif
+      {
+        /* The segment o -> light; hits closer to the light than 1e-4 r are ignored. */
+        if (trace_any(s->nodes, s->tri_verts, o, lp - o, 1.0f - 1e-4f)) continue;
+      }
+    }
+#endif
+    float3 c = kd * k;
+#if PHONGCL_SPECULAR
+#if PHONGCL_BLINN
+    float3 H = normalize(l + V);
+    float sp = fmax(0.0f, dot(N, H));
+#else
+    float3 R = 2.0f * k * N - l;
+    float sp = fmax(0.0f, dot(V, R));
+#endif
+    c += ks * pow(sp, shininess);
+#endif
+    acc += I * c;
+  }
+  return acc;
+}

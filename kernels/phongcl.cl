@@ -1,0 +1,206 @@
+/* The entry points of the wavefront (DESIGN.md): primary_hits (camera rays, closest hit, hit buffer),
+   gouraud_vertices (per-vertex lighting of gouraud objects), shade (per-pixel lighting and the final colour), plus
+   the probes the device tests use (layout_probe, trace_rays). SCENE_FORMAT.md "Camera", "Shading", "Lights". */
+#include "shared/types.h"
+#include "features.h"
+#include "intersect.cl"
+#include "traverse.cl"
+#include "offset.cl"
+#include "lighting.cl"
+
+inline float3 camera_direction(PclCamera cam, uint x, uint y) {
+  float sx = 2.0f * ((float)x + 0.5f) / (float)cam.width - 1.0f;
+  float sy = 1.0f - 2.0f * ((float)y + 0.5f) / (float)cam.height;
+  float3 d = vload3(0, cam.forward) + sx * vload3(0, cam.right) + sy * vload3(0, cam.up);
+  return normalize(d);
+}
+
+inline float3 tri_vertex(__global const float4* v, uint i) { return v[i].xyz; }
+
+/* Ray-cast every pixel: closest hit through the BVH, then the hit record of SCENE_FORMAT.md "Shading": P from the
+   barycentrics, Ng, back-face flip, the shading normal (flat: Ng, phong: normalised interpolation). */
+__kernel void primary_hits(PclCamera cam, __global const PclBvhNode* nodes, __global const float4* tri_verts,
+                           __global const PclTriangle* tris, __global const PclObject* objects,
+                           __global const float4* vnormals, __global PclHit* hits) {
+  uint x = get_global_id(0), y = get_global_id(1);
+  if (x >= cam.width || y >= cam.height) return;
+  uint pixel = y * cam.width + x;
+  float3 eye = vload3(0, cam.eye);
+  float3 d = camera_direction(cam, x, y);
+  HitInfo h;
+  __global PclHit* out = &hits[pixel];
+  if (!trace_closest(nodes, tri_verts, eye, d, INFINITY, &h)) {
+    out->position[3] = 0.0f;
+    return;
+  }
+  float3 v0 = tri_verts[3 * h.triangle].xyz, v1 = tri_verts[3 * h.triangle + 1].xyz,
+         v2 = tri_verts[3 * h.triangle + 2].xyz;
+  float3 P = h.bary.x * v0 + h.bary.y * v1 + h.bary.z * v2;
+  float3 Ng = normalize(cross(v1 - v0, v2 - v0));
+  float3 V = normalize(eye - P);
+  int back = dot(Ng, V) < 0.0f;
+  if (back) Ng = -Ng;
+  PclTriangle t = tris[h.triangle];
+  float3 N = Ng;
+#if PHONGCL_PHONG_SHADING
+  if (objects[t.object].shading == PCL_SHADING_PHONG) {
+    float3 n = h.bary.x * vnormals[t.v[0]].xyz + h.bary.y * vnormals[t.v[1]].xyz + h.bary.z * vnormals[t.v[2]].xyz;
+    float n2 = dot(n, n);
+    if (n2 > 0.0f && isfinite(n2)) {
+      n = n / sqrt(n2);
+      N = back ? -n : n;
+    }
+  }
+#endif
+  vstore4((float4)(P, 1.0f), 0, out->position);
+  vstore4((float4)(N, 0.0f), 0, out->normal);
+  vstore4((float4)(Ng, 0.0f), 0, out->geometric);
+  vstore4((float4)(h.bary, back ? 1.0f : 0.0f), 0, out->bary);
+  out->triangle = h.triangle;
+  out->object = t.object;
+}
+
+/* Gouraud: the lighting (shadows included, ambient excluded) at each vertex of a gouraud object, for the front
+   (vertex normal) and the back (negated normal, for back-face hits): out[2i], out[2i + 1]. A zero vertex normal
+   stores w = -1 there: the shade kernel then lights that vertex with the hit face's geometric normal. */
+__kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, uint vertex_count,
+                               __global const float4* vpos, __global const float4* vnormals,
+                               __global const float4* vcolors, __global const uint* vertex_object,
+                               __global const PclObject* objects, __global const PclBvhNode* nodes,
+                               __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
+                               __global float4* out, __global uint* shadow_counts) {
+  uint i = get_global_id(0);
+  if (i >= vertex_count) return;
+  uint v = vertex_list[i];
+  SceneRefs s = {nodes, tri_verts, lights, light_count};
+  float3 P = vpos[v].xyz;
+  float3 n = vnormals[v].xyz;
+  __global const PclObject* ob = &objects[vertex_object[i]];
+  float3 kd = vload3(0, ob->kd);
+#if PHONGCL_VERTEX_COLORS
+  if (ob->vertex_colors) kd = vcolors[v].xyz;
+#endif
+  float3 ks = vload3(0, ob->ks);
+  float3 V = normalize(eye4.xyz - P);
+  uint rays = 0;
+  if (!(dot(n, n) > 0.0f)) {
+    out[2 * i] = (float4)(0.0f, 0.0f, 0.0f, -1.0f);
+    out[2 * i + 1] = (float4)(0.0f, 0.0f, 0.0f, -1.0f);
+  } else {
+    float3 of = offset_ray_origin(P, n), ob_ = offset_ray_origin(P, -n);
+    /* Vertex rays start at the vertex, offset along the (possibly negated) vertex normal. */
+    float3 front = direct_lighting(&s, P, n, n, V, of, of, kd, ks, ob->shininess, &rays);
+    float3 back = direct_lighting(&s, P, -n, -n, V, ob_, ob_, kd, ks, ob->shininess, &rays);
+    out[2 * i] = (float4)(front, 0.0f);
+    out[2 * i + 1] = (float4)(back, 0.0f);
+  }
+  shadow_counts[i] = rays;
+}
+
+/* Final colour of each pixel in rows [row0, row0 + rows): background on a miss, else ka*ambient plus the direct
+   lighting (per pixel, or interpolated from the gouraud vertex results). */
+__kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __global const PclTriangle* tris,
+                    __global const PclObject* objects, __global const float4* vpos, __global const float4* vnormals,
+                    __global const float4* vcolors, __global const PclBvhNode* nodes,
+                    __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
+                    __global const uint* gouraud_slot, __global const float4* gouraud_light, float4 ambient,
+                    float4 background, __global float4* image, __global uint* shadow_counts) {
+  uint x = get_global_id(0), y = get_global_id(1) + row0;
+  if (x >= cam.width || y >= cam.height) return;
+  uint pixel = y * cam.width + x;
+  __global const PclHit* h = &hits[pixel];
+  uint rays = 0;
+  if (h->position[3] == 0.0f) {
+    image[pixel] = background;
+    shadow_counts[pixel] = 0;
+    return;
+  }
+  SceneRefs s = {nodes, tri_verts, lights, light_count};
+  float3 P = vload3(0, h->position);
+  float3 N = vload3(0, h->normal);
+  float3 Ng = vload3(0, h->geometric);
+  float4 b4 = vload4(0, h->bary);
+  float3 b = b4.xyz;
+  int back = b4.w != 0.0f;
+  __global const PclObject* ob = &objects[h->object];
+  PclTriangle t = tris[h->triangle];
+  float3 ka = vload3(0, ob->ka);
+  float3 kd = vload3(0, ob->kd);
+  float3 ks = vload3(0, ob->ks);
+#if PHONGCL_VERTEX_COLORS
+  if (ob->vertex_colors) {
+    kd = b.x * vcolors[t.v[0]].xyz + b.y * vcolors[t.v[1]].xyz + b.z * vcolors[t.v[2]].xyz;
+    ka = kd;
+  }
+#endif
+  float3 eye = vload3(0, cam.eye);
+  float3 c;
+#if PHONGCL_GOURAUD
+  if (ob->shading == PCL_SHADING_GOURAUD) {
+    c = (float3)(0.0f);
+    float bw[3] = {b.x, b.y, b.z};
+    for (int k = 0; k < 3; ++k) {
+      uint v = t.v[k];
+      float4 g = gouraud_light[2 * gouraud_slot[v] + (back ? 1 : 0)];
+      float3 Lk = g.xyz;
+      if (g.w < 0.0f) {
+        /* Zero vertex normal: light the vertex with the hit face's geometric normal (SCENE_FORMAT.md). */
+        float3 Pv = vpos[v].xyz;
+        float3 kdv = kd;
+#if PHONGCL_VERTEX_COLORS
+        if (ob->vertex_colors) kdv = vcolors[v].xyz;
+#endif
+        float3 o = offset_ray_origin(Pv, Ng);
+        Lk = direct_lighting(&s, Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ks, ob->shininess, &rays);
+      }
+      c += bw[k] * Lk;
+    }
+  } else
+#endif
+  {
+    float3 V = normalize(eye - P);
+    float3 of = offset_ray_origin(P, Ng), obk = offset_ray_origin(P, -Ng);
+    c = direct_lighting(&s, P, N, Ng, V, of, obk, kd, ks, ob->shininess, &rays);
+  }
+  c += ka * ambient.xyz;
+  /* No pixel is ever NaN or infinite: a non-finite value (overflowing input) is flagged by the host count. */
+  image[pixel] = (float4)(c, 0.0f);
+  shadow_counts[pixel] = rays;
+}
+
+/* Device-side check of the shared struct layout: writes sizeof and field offsets (compared with the host's). */
+__kernel void layout_probe(__global uint* out) {
+  if (get_global_id(0) != 0) return;
+  out[0] = sizeof(PclBvhNode);
+  out[1] = sizeof(PclTriangle);
+  out[2] = sizeof(PclObject);
+  out[3] = sizeof(PclLight);
+  out[4] = sizeof(PclCamera);
+  out[5] = sizeof(PclHit);
+  out[6] = __builtin_offsetof(PclBvhNode, count);
+  out[7] = __builtin_offsetof(PclObject, shininess);
+  out[8] = __builtin_offsetof(PclObject, vertex_colors);
+  out[9] = __builtin_offsetof(PclLight, cos_cutoff);
+  out[10] = __builtin_offsetof(PclLight, flags);
+  out[11] = __builtin_offsetof(PclCamera, width);
+  out[12] = __builtin_offsetof(PclHit, triangle);
+  out[13] = __builtin_offsetof(PclHit, object);
+  out[14] = __builtin_offsetof(PclBvhNode, bmax);
+  out[15] = __builtin_offsetof(PclLight, axis);
+}
+
+/* Device test hook: closest and any hit for a batch of rays (origin xyz + tmax in w, direction xyz). */
+__kernel void trace_rays(__global const PclBvhNode* nodes, __global const float4* tri_verts,
+                         __global const float4* origins, __global const float4* dirs, uint count,
+                         __global float4* closest, __global uint* any) {
+  uint i = get_global_id(0);
+  if (i >= count) return;
+  float3 o = origins[i].xyz, d = dirs[i].xyz;
+  float tmax = origins[i].w;
+  HitInfo h;
+  if (trace_closest(nodes, tri_verts, o, d, tmax, &h))
+    closest[i] = (float4)(h.t, as_float(h.triangle), h.bary.y, h.bary.z);
+  else
+    closest[i] = (float4)(-1.0f, as_float(0xffffffffu), 0.0f, 0.0f);
+  any[i] = (uint)trace_any(nodes, tri_verts, o, d, tmax);
+}

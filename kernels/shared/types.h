@@ -1,0 +1,83 @@
+/* The one header of structs shared by host C++ and OpenCL C (DESIGN.md). Only 4-byte scalars, explicit padding to
+   16-byte multiples; sizes and offsets are checked by static_assert on the host (cl/layout_check.cpp) and by a
+   probe kernel on the device (tests/test_device_layout.cpp). */
+#ifndef PHONGCL_SHARED_TYPES_H
+#define PHONGCL_SHARED_TYPES_H
+
+#ifdef __OPENCL_VERSION__
+typedef uint pcl_uint;
+#else
+#include <cstdint>
+typedef std::uint32_t pcl_uint;
+#endif
+
+/* BVH node: inner when count == 0 (children at first, first + 1), else a leaf of count triangles from first. */
+typedef struct {
+  float bmin[3];
+  pcl_uint first;
+  float bmax[3];
+  pcl_uint count;
+} PclBvhNode; /* 32 bytes */
+
+/* Per-triangle shading data, in BVH leaf order: render-vertex indices and the object. */
+typedef struct {
+  pcl_uint v[3];
+  pcl_uint object;
+} PclTriangle; /* 16 bytes */
+
+/* Per-object material and shading (material flattened into the object). */
+typedef struct {
+  float ka[4];
+  float kd[4];
+  float ks[4];
+  float shininess;
+  pcl_uint shading;       /* PCL_SHADING_* */
+  pcl_uint vertex_colors; /* 1: the vertex colour replaces ka and kd */
+  pcl_uint pad;
+} PclObject; /* 64 bytes */
+
+#define PCL_SHADING_FLAT 0u
+#define PCL_SHADING_GOURAUD 1u
+#define PCL_SHADING_PHONG 2u
+
+/* A point-like light sample (host: lights/light_samples.h). */
+typedef struct {
+  float position[4];  /* xyz */
+  float intensity[4]; /* rgb */
+  float axis[4];      /* spot: cone direction; directional: direction of travel; emitter: unit normal */
+  float cos_cutoff;
+  float cos_inner;
+  pcl_uint kind;  /* PCL_LIGHT_* */
+  pcl_uint flags; /* PCL_LIGHT_FLAG_* */
+} PclLight; /* 64 bytes */
+
+#define PCL_LIGHT_POINT 0u
+#define PCL_LIGHT_SPOT 1u
+#define PCL_LIGHT_DIRECTIONAL 2u
+#define PCL_LIGHT_EMITTER 3u
+#define PCL_LIGHT_FLAG_INVERSE_SQUARE 1u
+#define PCL_LIGHT_FLAG_TWO_SIDED 2u
+
+/* The camera of SCENE_FORMAT.md "Camera", precomputed on the host. */
+typedef struct {
+  float eye[4];
+  float forward[4]; /* f */
+  float right[4];   /* r * t_x */
+  float up[4];      /* u' * t_y */
+  pcl_uint width;
+  pcl_uint height;
+  pcl_uint pad[2];
+} PclCamera; /* 80 bytes */
+
+/* Primary hit record, one per pixel (the wavefront's hit buffer). */
+typedef struct {
+  float position[4]; /* xyz: world-space hit point from barycentrics; w: 1 hit, 0 miss */
+  float normal[4];   /* shading normal, facing the viewer */
+  float geometric[4];/* unit geometric normal, facing the viewer */
+  float bary[4];     /* b0, b1, b2, w: 1 for a back-face hit */
+  pcl_uint triangle; /* index in BVH order */
+  pcl_uint object;
+  pcl_uint pad[2];
+} PclHit; /* 80 bytes */
+
+#endif
