@@ -56,10 +56,10 @@ target_compile_definitions(phongcl_core PUBLIC
   PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(phongcl_core PUBLIC -Wall -Wextra -fno-math-errno)
 target_link_libraries(phongcl_core PUBLIC OpenCL::OpenCL glm::glm OpenMeshCore OpenMeshTools
-                      OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json Threads::Threads)
+                      OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
 
 add_executable(phongcl host/main.cpp)
-target_link_libraries(phongcl PRIVATE phongcl_core CLI11::CLI11)
+target_link_libraries(phongcl PRIVATE phongcl_core)
 set_target_properties(phongcl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(PHONGCL_BUILD_TESTS)
