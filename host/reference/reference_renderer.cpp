@@ -1,0 +1,273 @@
+// The double-precision CPU reference renderer: SCENE_FORMAT.md "Camera", "Shading" and the shading and shadow parts
+// of "Lights", evaluated straight from the contract's formulas over SceneGeometry and ExpandedLights. The oracle
+// the kernels are compared with; it uses only reference/reference_accel.h for ray casting.
+#include "reference/reference_renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "core/error.h"
+#include "reference/reference_accel.h"
+
+namespace phongcl {
+
+namespace {
+
+using glm::dvec3;
+
+// Shadow-ray origins are pushed off the surface by this fraction of the hit triangle's largest vertex coordinate.
+// Why: the hit point P = sum b_i p_i and the shadow ray's own intersection arithmetic carry rounding errors of a few
+// ulps of the coordinates' magnitude (~1e-16 relative in double); 1e-9 is ~10^7 times that, so the surface the ray
+// leaves (and coplanar or convex neighbours) is not hit again unless the light lies almost exactly in the surface's
+// plane (tested down to 2 degrees, also 3e4 units from the origin), while it is small enough (1 nm at 1 m) to never
+// visibly move a contact shadow. Scaling with the coordinates (not an absolute epsilon) keeps it right for geometry
+// far from the origin and for tiny scenes. The same offset serves gouraud's vertex rays (along the vertex normal).
+constexpr double offset_scale = 1e-9;
+// SCENE_FORMAT.md "Lights": shadow hits closer to the light than 1e-4 r are ignored.
+constexpr double light_gap = 1e-4;
+
+double max_abs(const dvec3& p) { return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}); }
+
+dvec3 safe_normalize(const dvec3& v, const dvec3& fallback) {
+  const double len = glm::length(v);
+  return (len > 0.0 && std::isfinite(len)) ? v / len : fallback;
+}
+
+double smoothstep(double a, double b, double x) {
+  const double t = std::clamp((x - a) / (b - a), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+struct Context {
+  const Scene& scene;
+  const SceneGeometry& geometry;
+  const ExpandedLights& lights;
+  const ref::Accel& accel;
+  dvec3 eye;
+};
+
+// The material terms at one shading point.
+struct Surface {
+  dvec3 kd{0.0}, ks{0.0};
+  double shininess = 1.0;
+};
+
+// How a shadow ray leaves the shading point.
+struct ShadowOrigin {
+  dvec3 point{0.0};
+  dvec3 normal{0.0};        // unit: the geometric normal (per-pixel) or the vertex normal (gouraud)
+  bool side_of_light = true;  // per-pixel: leave on the side of the plane facing the light; gouraud: along +normal
+  double offset = 0.0;
+};
+
+bool blocked(const Context& ctx, const ShadowOrigin& so, const dvec3& l, const LightSample& s, double r) {
+  dvec3 origin = so.point;
+  if (so.side_of_light) {
+    // The side of the geometric plane facing the light; a light exactly in the plane counts as the +Ng side.
+    origin += (glm::dot(so.normal, l) >= 0.0 ? so.offset : -so.offset) * so.normal;
+  } else {
+    origin += so.offset * so.normal;
+  }
+  if (s.kind == SampleKind::directional) {
+    const ref::Ray ray(origin, l);
+    return ctx.accel.any_hit(ray, 0.0, std::numeric_limits<double>::infinity());
+  }
+  const dvec3 to_light = s.position - origin;
+  const double dist = glm::length(to_light);
+  const double tmax = dist - light_gap * r;  // hits within 1e-4 r of the light do not count
+  if (!(tmax > 0.0)) return false;
+  const ref::Ray ray(origin, to_light / dist);
+  return ctx.accel.any_hit(ray, 0.0, tmax);
+}
+
+// SCENE_FORMAT.md "Shading": the sum over all light samples (in sample order) of
+// kd I k / r^2 + ks I spec / r^2 at point p with unit shading normal n and unit view vector v, shadows included.
+dvec3 direct_lighting(const Context& ctx, const dvec3& p, const dvec3& n, const dvec3& v, const Surface& m,
+                      const ShadowOrigin& so) {
+  const bool shadows = ctx.scene.render.shadows;
+  const bool blinn = ctx.scene.render.specular_model == SpecularModel::blinn;
+  dvec3 sum(0.0);
+  for (const LightSample& s : ctx.lights.samples) {
+    dvec3 l;
+    double r = 0.0, inv_r2 = 1.0;
+    if (s.kind == SampleKind::directional) {
+      l = -s.axis;
+    } else {
+      const dvec3 d = s.position - p;
+      const double r2 = glm::dot(d, d);
+      // A sample exactly at the shading point has no direction: it contributes nothing (no NaN, no infinity).
+      if (!(r2 > 0.0)) continue;
+      r = std::sqrt(r2);
+      l = d / r;
+      if (s.inverse_square) inv_r2 = 1.0 / r2;
+    }
+    const double k = glm::dot(n, l);
+    if (!(k > 0.0)) continue;  // nothing at all where N.l <= 0
+    dvec3 intensity = s.intensity;
+    if (s.kind == SampleKind::spot) {
+      const double c = glm::dot(s.axis, -l);
+      const double f = (s.cos_cutoff == s.cos_inner) ? (c >= s.cos_cutoff ? 1.0 : 0.0)
+                                                     : smoothstep(s.cos_cutoff, s.cos_inner, c);
+      if (f == 0.0) continue;  // outside the cone: no shadow ray
+      intensity *= f;
+    } else if (s.kind == SampleKind::emitter) {
+      const double c = glm::dot(s.axis, -l);
+      const double f = s.two_sided ? std::abs(c) : std::max(0.0, c);
+      if (f == 0.0) continue;  // behind a one-sided emitter: no shadow ray
+      intensity *= f;
+    }
+    double spec = 0.0;
+    if (blinn) {
+      const double hl = glm::length(l + v);
+      if (hl > 0.0) spec = std::pow(std::max(0.0, glm::dot(n, (l + v) / hl)), m.shininess);
+    } else {
+      const dvec3 refl = 2.0 * k * n - l;  // reflect(-l, N)
+      spec = std::pow(std::max(0.0, glm::dot(v, refl)), m.shininess);
+    }
+    const dvec3 c = intensity * inv_r2 * (m.kd * k + m.ks * spec);
+    if (c == dvec3(0.0)) continue;  // adds nothing whether shadowed or not
+    if (shadows && blocked(ctx, so, l, s, r)) continue;
+    sum += c;
+  }
+  return sum;
+}
+
+// The linear colour of one camera ray (SCENE_FORMAT.md "Camera" gives the ray, "Shading" the rest).
+dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
+  const SceneGeometry& g = ctx.geometry;
+  const ref::Ray ray(ctx.eye, dir);
+  const ref::Hit hit = ctx.accel.closest_hit(ray, 0.0, std::numeric_limits<double>::infinity());
+  if (!hit.hit) return ctx.scene.render.background;
+
+  const auto& tri = g.triangles[hit.triangle];
+  const dvec3 &p0 = g.positions[tri[0]], &p1 = g.positions[tri[1]], &p2 = g.positions[tri[2]];
+  const double b[3] = {hit.b0, hit.b1, hit.b2};
+  // The hit point from the barycentric weights: on the triangle to rounding, unlike eye + t dir.
+  const dvec3 p = b[0] * p0 + b[1] * p1 + b[2] * p2;
+  const dvec3 v = safe_normalize(ctx.eye - p, -dir);
+  dvec3 ng = safe_normalize(glm::cross(p1 - p0, p2 - p0), v);
+  const bool back = glm::dot(ng, v) < 0.0;
+  if (back) ng = -ng;
+
+  const ObjectInfo& obj = g.objects[g.triangle_object[hit.triangle]];
+  const Material& mat = ctx.scene.materials[obj.material];
+  dvec3 ka = mat.ka, kd = mat.kd;
+  if (obj.vertex_colors) {
+    kd = b[0] * g.colors[tri[0]] + b[1] * g.colors[tri[1]] + b[2] * g.colors[tri[2]];
+    ka = kd;
+  }
+  const double offset = offset_scale * std::max({max_abs(p0), max_abs(p1), max_abs(p2)});
+  const dvec3 ambient = ka * ctx.scene.render.ambient;
+
+  if (obj.shading == Shading::gouraud) {
+    // The lighting at each vertex with its own normal, view vector and colour, then interpolated unclamped.
+    dvec3 sum(0.0);
+    for (int i = 0; i < 3; ++i) {
+      const std::uint32_t vi = tri[i];
+      const dvec3& pv = g.positions[vi];
+      dvec3 nv = g.normals[vi];
+      if (nv == dvec3(0.0)) {
+        nv = ng;  // a zero fan normal: the hit face's geometric normal, already facing as the hit
+      } else if (back) {
+        nv = -nv;
+      }
+      const dvec3 vv = safe_normalize(ctx.eye - pv, nv);
+      const Surface s{obj.vertex_colors ? g.colors[vi] : mat.kd, mat.ks, mat.shininess};
+      const ShadowOrigin so{pv, nv, false, offset};
+      sum += b[i] * direct_lighting(ctx, pv, nv, vv, s, so);
+    }
+    return sum + ambient;
+  }
+
+  dvec3 n = ng;
+  if (obj.shading == Shading::phong) {
+    const dvec3 sn = b[0] * g.normals[tri[0]] + b[1] * g.normals[tri[1]] + b[2] * g.normals[tri[2]];
+    // Negating the interpolated normal equals interpolating the negated vertex normals; a zero sum gives Ng.
+    n = safe_normalize(back ? -sn : sn, ng);
+  }
+  const Surface s{kd, mat.ks, mat.shininess};
+  const ShadowOrigin so{p, ng, true, offset};
+  return direct_lighting(ctx, p, n, v, s, so) + ambient;
+}
+
+float to_float(double x) {
+  // Double results beyond float range (a light almost touching a surface) saturate instead of becoming inf.
+  PHONGCL_CHECK(!std::isnan(x), "reference renderer produced NaN");
+  return static_cast<float>(std::clamp(x, -static_cast<double>(std::numeric_limits<float>::max()),
+                                       static_cast<double>(std::numeric_limits<float>::max())));
+}
+
+}  // namespace
+
+Image render_reference(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights,
+                       int threads) {
+  const Camera& cam = scene.camera;
+  PHONGCL_CHECK(cam.width >= 1 && cam.height >= 1, "reference renderer: bad image size");
+  PHONGCL_CHECK(geometry.normals.size() == geometry.positions.size() &&
+                    geometry.colors.size() == geometry.positions.size() &&
+                    geometry.triangle_object.size() == geometry.triangles.size(),
+                "reference renderer: inconsistent SceneGeometry arrays");
+  for (const ObjectInfo& o : geometry.objects)
+    PHONGCL_CHECK(o.material >= 0 && static_cast<std::size_t>(o.material) < scene.materials.size(),
+                  "reference renderer: material index out of range");
+  for (std::uint32_t obj : geometry.triangle_object)
+    PHONGCL_CHECK(obj < geometry.objects.size(), "reference renderer: object index out of range");
+
+  const ref::Accel accel(geometry.positions, geometry.triangles);
+  const Context ctx{scene, geometry, lights, accel, cam.eye};
+
+  // SCENE_FORMAT.md "Camera", in double.
+  const dvec3 f = glm::normalize(cam.target - cam.eye);
+  const dvec3 r = glm::normalize(glm::cross(f, cam.up));
+  const dvec3 u = glm::cross(r, f);
+  const double ty = std::tan(cam.fov_y * (M_PI / 180.0) / 2.0);
+  const double tx = ty * static_cast<double>(cam.width) / static_cast<double>(cam.height);
+
+  Image image(cam.width, cam.height);
+  std::atomic<int> next_row{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto rows = [&]() {
+    for (int y = next_row++; y < cam.height; y = next_row++) {
+      const double sy = 1.0 - 2.0 * (y + 0.5) / cam.height;
+      for (int x = 0; x < cam.width; ++x) {
+        const double sx = 2.0 * (x + 0.5) / cam.width - 1.0;
+        const dvec3 dir = glm::normalize(f + sx * tx * r + sy * ty * u);
+        const dvec3 c = shade_ray(ctx, dir);
+        float* px = image.pixel(x, y);
+        for (int k = 0; k < 3; ++k) px[k] = to_float(c[k]);
+      }
+    }
+  };
+  // An exception must not leave a std::thread (that would terminate): keep the first one and rethrow it here.
+  auto worker = [&]() {
+    try {
+      rows();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next_row = cam.height;
+    }
+  };
+  // Each pixel is computed on its own from the same inputs, so the thread count changes nothing but the time.
+  int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+  n = std::clamp(n, 1, std::max(1, cam.height));
+  if (n == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    pool.reserve(n);
+    for (int i = 0; i < n; ++i) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+  return image;
+}
+
+}  // namespace phongcl
