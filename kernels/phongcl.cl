@@ -7,6 +7,17 @@
 #include "traverse.cl"
 #include "offset.cl"
 #include "lighting.cl"
+#include "traverse_packet.cl"
+#include "lighting_packet.cl"
+
+/* The light loop: 16 samples per packet (PHONGCL_PACKETS=1) or one at a time (the scalar variant, kept for
+   kernel experiments: `phongcl bench kernels`). */
+#if PHONGCL_PACKETS
+#define LIGHTING(s, P, N, Ng, V, of, ob, kd, ks, sh, rays) \
+  direct_lighting_packet((s)->nodes, (s)->tri_verts, light_soa, light_chunks, P, N, Ng, V, of, ob, kd, ks, sh, rays)
+#else
+#define LIGHTING(s, P, N, Ng, V, of, ob, kd, ks, sh, rays) direct_lighting(s, P, N, Ng, V, of, ob, kd, ks, sh, rays)
+#endif
 
 inline float3 camera_direction(PclCamera cam, uint x, uint y) {
   float sx = 2.0f * ((float)x + 0.5f) / (float)cam.width - 1.0f;
@@ -68,7 +79,8 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
                                __global const float4* vcolors, __global const uint* vertex_object,
                                __global const PclObject* objects, __global const PclBvhNode* nodes,
                                __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
-                               __global float4* out, __global uint* shadow_counts) {
+                               __global const float* light_soa, uint light_chunks, __global float4* out,
+                               __global uint* shadow_counts) {
   uint i = get_global_id(0);
   if (i >= vertex_count) return;
   uint v = vertex_list[i];
@@ -89,8 +101,8 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   } else {
     float3 of = offset_ray_origin(P, n), ob_ = offset_ray_origin(P, -n);
     /* Vertex rays start at the vertex, offset along the (possibly negated) vertex normal. */
-    float3 front = direct_lighting(&s, P, n, n, V, of, of, kd, ks, ob->shininess, &rays);
-    float3 back = direct_lighting(&s, P, -n, -n, V, ob_, ob_, kd, ks, ob->shininess, &rays);
+    float3 front = LIGHTING(&s, P, n, n, V, of, of, kd, ks, ob->shininess, &rays);
+    float3 back = LIGHTING(&s, P, -n, -n, V, ob_, ob_, kd, ks, ob->shininess, &rays);
     out[2 * i] = (float4)(front, 0.0f);
     out[2 * i + 1] = (float4)(back, 0.0f);
   }
@@ -103,7 +115,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
                     __global const PclObject* objects, __global const float4* vpos, __global const float4* vnormals,
                     __global const float4* vcolors, __global const PclBvhNode* nodes,
                     __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
-                    __global const uint* gouraud_slot, __global const float4* gouraud_light, float4 ambient,
+                    __global const float* light_soa, uint light_chunks, __global const uint* gouraud_slot, __global const float4* gouraud_light, float4 ambient,
                     float4 background, __global float4* image, __global uint* shadow_counts) {
   uint x = get_global_id(0), y = get_global_id(1) + row0;
   if (x >= cam.width || y >= cam.height) return;
@@ -151,7 +163,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
         if (ob->vertex_colors) kdv = vcolors[v].xyz;
 #endif
         float3 o = offset_ray_origin(Pv, Ng);
-        Lk = direct_lighting(&s, Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ks, ob->shininess, &rays);
+        Lk = LIGHTING(&s, Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ks, ob->shininess, &rays);
       }
       c += bw[k] * Lk;
     }
@@ -160,7 +172,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
   {
     float3 V = normalize(eye - P);
     float3 of = offset_ray_origin(P, Ng), obk = offset_ray_origin(P, -Ng);
-    c = direct_lighting(&s, P, N, Ng, V, of, obk, kd, ks, ob->shininess, &rays);
+    c = LIGHTING(&s, P, N, Ng, V, of, obk, kd, ks, ob->shininess, &rays);
   }
   c += ka * ambient.xyz;
   /* No pixel is ever NaN or infinite: a non-finite value (overflowing input) is flagged by the host count. */
@@ -203,4 +215,32 @@ __kernel void trace_rays(__global const PclBvhNode* nodes, __global const float4
   else
     closest[i] = (float4)(-1.0f, as_float(0xffffffffu), 0.0f, 0.0f);
   any[i] = (uint)trace_any(nodes, tri_verts, o, d, tmax);
+}
+
+/* Device test hook: the same closest and any hit by a loop over every triangle (the BVH's brute-force twin). */
+__kernel void trace_rays_brute(__global const float4* tri_verts, uint tri_count, __global const float4* origins,
+                               __global const float4* dirs, uint count, __global float4* closest,
+                               __global uint* any) {
+  uint i = get_global_id(0);
+  if (i >= count) return;
+  float3 o = origins[i].xyz, d = dirs[i].xyz;
+  float tmax = origins[i].w;
+  RayPre r = ray_precompute(o, d);
+  float best = tmax;
+  uint best_tri = 0xffffffffu;
+  int hit_any = 0;
+  for (uint k = 0; k < tri_count; ++k) {
+    float t;
+    float3 b;
+    if (intersect_triangle(&r, tri_verts[3 * k], tri_verts[3 * k + 1], tri_verts[3 * k + 2], 0.0f, tmax, &t, &b)) {
+      hit_any = 1;
+      if (t < best || (t == best && best_tri == 0xffffffffu)) {
+        best = t;
+        best_tri = k;
+      }
+    }
+  }
+  closest[i] = best_tri == 0xffffffffu ? (float4)(-1.0f, as_float(best_tri), 0.0f, 0.0f)
+                                       : (float4)(best, as_float(best_tri), 0.0f, 0.0f);
+  any[i] = (uint)hit_any;
 }

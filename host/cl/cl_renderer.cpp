@@ -183,6 +183,7 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     cl::Buffer normals = make_buffer(ctx, s.normals);
     cl::Buffer colors = make_buffer(ctx, s.colors);
     cl::Buffer lights = make_buffer(ctx, s.lights);
+    cl::Buffer light_soa = make_buffer(ctx, s.light_soa);
     cl::Buffer hits(ctx, CL_MEM_READ_WRITE, sizeof(PclHit) * npix);
     cl::Buffer image(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * npix);
     cl::Buffer pixel_rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * npix);
@@ -230,6 +231,8 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
       gk.setArg(a++, tri_verts);
       gk.setArg(a++, lights);
       gk.setArg(a++, light_count);
+      gk.setArg(a++, light_soa);
+      gk.setArg(a++, static_cast<cl_uint>(s.light_chunks));
       gk.setArg(a++, glight);
       gk.setArg(a++, grays);
       const std::size_t local = 64;
@@ -254,6 +257,8 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     shade.setArg(a++, tri_verts);
     shade.setArg(a++, lights);
     shade.setArg(a++, light_count);
+    shade.setArg(a++, light_soa);
+    shade.setArg(a++, static_cast<cl_uint>(s.light_chunks));
     shade.setArg(a++, gslot);
     shade.setArg(a++, glight);
     shade.setArg(a++, ambient);
@@ -309,8 +314,7 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
 
 std::vector<unsigned> ClRenderer::layout_probe() {
   return cl_guard([&] {
-    KernelFeatures f;
-    prepare(f);
+    prepare(KernelFeatures{});
     cl::Buffer out(impl_->context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * 16);
     cl::Kernel k(*impl_->current, "layout_probe");
     k.setArg(0, out);
@@ -321,11 +325,28 @@ std::vector<unsigned> ClRenderer::layout_probe() {
   });
 }
 
+namespace {
+TraceResult read_trace(cl::CommandQueue& q, const cl::Buffer& closest, const cl::Buffer& any, std::size_t n) {
+  std::vector<cl_float4> c(n);
+  std::vector<cl_uint> a(n);
+  q.enqueueReadBuffer(closest, CL_TRUE, 0, sizeof(cl_float4) * n, c.data());
+  q.enqueueReadBuffer(any, CL_TRUE, 0, sizeof(cl_uint) * n, a.data());
+  TraceResult r;
+  for (std::size_t i = 0; i < n; ++i) {
+    r.t.push_back(c[i].s[0]);
+    std::uint32_t tri;
+    std::memcpy(&tri, &c[i].s[1], 4);
+    r.triangle.push_back(tri);
+    r.any.push_back(static_cast<std::uint8_t>(a[i]));
+  }
+  return r;
+}
+}  // namespace
+
 TraceResult ClRenderer::trace_rays(const std::vector<PclBvhNode>& nodes_h, const std::vector<glm::vec4>& tv,
                                    const std::vector<glm::vec4>& orig, const std::vector<glm::vec4>& dirs) {
   return cl_guard([&] {
-    KernelFeatures f;
-    prepare(f);
+    prepare(KernelFeatures{});
     const cl::Context& ctx = impl_->context;
     const std::size_t n = orig.size();
     cl::Buffer nodes = make_buffer(ctx, nodes_h);
@@ -343,19 +364,31 @@ TraceResult ClRenderer::trace_rays(const std::vector<PclBvhNode>& nodes_h, const
     k.setArg(5, closest);
     k.setArg(6, any);
     impl_->queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, 64)), cl::NDRange(64));
-    std::vector<cl_float4> c(n);
-    std::vector<cl_uint> a(n);
-    impl_->queue.enqueueReadBuffer(closest, CL_TRUE, 0, sizeof(cl_float4) * n, c.data());
-    impl_->queue.enqueueReadBuffer(any, CL_TRUE, 0, sizeof(cl_uint) * n, a.data());
-    TraceResult r;
-    for (std::size_t i = 0; i < n; ++i) {
-      r.t.push_back(c[i].s[0]);
-      std::uint32_t tri;
-      std::memcpy(&tri, &c[i].s[1], 4);
-      r.triangle.push_back(tri);
-      r.any.push_back(static_cast<std::uint8_t>(a[i]));
-    }
-    return r;
+    return read_trace(impl_->queue, closest, any, n);
+  });
+}
+
+TraceResult ClRenderer::trace_rays_brute(const std::vector<glm::vec4>& tv, const std::vector<glm::vec4>& orig,
+                                         const std::vector<glm::vec4>& dirs) {
+  return cl_guard([&] {
+    prepare(KernelFeatures{});
+    const cl::Context& ctx = impl_->context;
+    const std::size_t n = orig.size();
+    cl::Buffer tri_verts = make_buffer(ctx, tv);
+    cl::Buffer o = make_buffer(ctx, orig);
+    cl::Buffer d = make_buffer(ctx, dirs);
+    cl::Buffer closest(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * std::max<std::size_t>(n, 1));
+    cl::Buffer any(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * std::max<std::size_t>(n, 1));
+    cl::Kernel k(*impl_->current, "trace_rays_brute");
+    k.setArg(0, tri_verts);
+    k.setArg(1, static_cast<cl_uint>(tv.size() / 3));
+    k.setArg(2, o);
+    k.setArg(3, d);
+    k.setArg(4, static_cast<cl_uint>(n));
+    k.setArg(5, closest);
+    k.setArg(6, any);
+    impl_->queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, 64)), cl::NDRange(64));
+    return read_trace(impl_->queue, closest, any, n);
   });
 }
 

@@ -57,6 +57,9 @@ class ClRenderer {
   std::vector<unsigned> layout_probe();
   TraceResult trace_rays(const std::vector<PclBvhNode>& nodes, const std::vector<glm::vec4>& tri_verts,
                          const std::vector<glm::vec4>& origins_tmax, const std::vector<glm::vec4>& dirs);
+  // The same by a loop over every triangle (no BVH).
+  TraceResult trace_rays_brute(const std::vector<glm::vec4>& tri_verts, const std::vector<glm::vec4>& origins_tmax,
+                               const std::vector<glm::vec4>& dirs);
 
  private:
   struct Impl;

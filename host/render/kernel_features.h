@@ -18,6 +18,7 @@ struct KernelFeatures {
   bool gouraud = false;        // some object is gouraud-shaded
   bool phong_shading = false;  // some object is phong-shaded (needs interpolated normals)
   bool specular = false;       // some object's material has ks != 0
+  bool packets = true;         // kernel variant: 16-light packets (1) or the scalar light loop (0)
 
   std::vector<std::string> defines() const;  // "PHONGCL_SHADOWS=1", ...
   std::string build_options() const;         // "-D PHONGCL_SHADOWS=1 ..."

@@ -107,6 +107,24 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
     l.flags = (s.inverse_square ? PCL_LIGHT_FLAG_INVERSE_SQUARE : 0u) | (s.two_sided ? PCL_LIGHT_FLAG_TWO_SIDED : 0u);
     p.lights.push_back(l);
   }
+  p.light_chunks = static_cast<std::uint32_t>((p.lights.size() + PCL_PACKET - 1) / PCL_PACKET);
+  p.light_soa.assign(static_cast<std::size_t>(p.light_chunks) * PCL_LF_COUNT * PCL_PACKET, 0.0f);
+  for (std::size_t i = 0; i < p.lights.size(); ++i) {
+    const PclLight& l = p.lights[i];
+    float* chunk = &p.light_soa[(i / PCL_PACKET) * PCL_LF_COUNT * PCL_PACKET];
+    auto set = [&](int field, float v) { chunk[field * PCL_PACKET + i % PCL_PACKET] = v; };
+    for (int k = 0; k < 3; ++k) {
+      set(PCL_LF_PX + k, l.position[k]);
+      set(PCL_LF_IR + k, l.intensity[k]);
+      set(PCL_LF_AX + k, l.axis[k]);
+    }
+    set(PCL_LF_COS_CUTOFF, l.cos_cutoff);
+    set(PCL_LF_COS_INNER, l.cos_inner);
+    set(PCL_LF_KIND, static_cast<float>(l.kind));
+    set(PCL_LF_INVERSE_SQUARE, (l.flags & PCL_LIGHT_FLAG_INVERSE_SQUARE) ? 1.0f : 0.0f);
+    set(PCL_LF_TWO_SIDED, (l.flags & PCL_LIGHT_FLAG_TWO_SIDED) ? 1.0f : 0.0f);
+    set(PCL_LF_VALID, 1.0f);
+  }
   p.ambient = to_vec4(scene.render.ambient);
   p.background = to_vec4(scene.render.background);
   return p;

@@ -27,6 +27,8 @@ struct PackedScene {
   std::vector<glm::vec4> normals;      // empty unless phong or gouraud shading is used
   std::vector<glm::vec4> colors;       // empty unless vertex colours are used
   std::vector<PclLight> lights;
+  std::vector<float> light_soa;  // the same, PCL_LF_* chunks of 16 (packet kernels)
+  std::uint32_t light_chunks = 0;
   std::vector<std::uint32_t> gouraud_vertices;      // render vertices of gouraud objects
   std::vector<std::uint32_t> gouraud_vertex_object; // their object
   std::vector<std::uint32_t> gouraud_slot;          // per render vertex: index into gouraud_vertices (or ~0u)

@@ -58,6 +58,26 @@ typedef struct {
 #define PCL_LIGHT_FLAG_INVERSE_SQUARE 1u
 #define PCL_LIGHT_FLAG_TWO_SIDED 2u
 
+/* Light samples for the packet kernels, structure of arrays in chunks of 16: chunk c, field f is the 16 floats at
+   (c * PCL_LF_COUNT + f) * 16. Kinds and flags are stored as small whole floats; padding lanes have valid = 0. */
+#define PCL_LF_PX 0
+#define PCL_LF_PY 1
+#define PCL_LF_PZ 2
+#define PCL_LF_IR 3
+#define PCL_LF_IG 4
+#define PCL_LF_IB 5
+#define PCL_LF_AX 6
+#define PCL_LF_AY 7
+#define PCL_LF_AZ 8
+#define PCL_LF_COS_CUTOFF 9
+#define PCL_LF_COS_INNER 10
+#define PCL_LF_KIND 11
+#define PCL_LF_INVERSE_SQUARE 12
+#define PCL_LF_TWO_SIDED 13
+#define PCL_LF_VALID 14
+#define PCL_LF_COUNT 16
+#define PCL_PACKET 16
+
 /* The camera of SCENE_FORMAT.md "Camera", precomputed on the host. */
 typedef struct {
   float eye[4];

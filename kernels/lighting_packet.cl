@@ -1,0 +1,104 @@
+/* Direct lighting over light samples 16 at a time (SCENE_FORMAT.md "Shading", "Lights"): the same terms as
+   lighting.cl's scalar loop, evaluated in float16 lanes, one lane per light sample, with the 16 shadow rays traced
+   as one packet (traverse_packet.cl). Lane sums are added in a fixed order, so results do not depend on the local
+   size. */
+
+#define LF(f) vload16(0, chunk + (f) * PCL_PACKET)
+
+/* Number of true lanes (-1) of a mask. */
+inline uint count_lanes(int16 m) {
+  int8 a = m.lo + m.hi;
+  int4 b = a.lo + a.hi;
+  int2 c = b.lo + b.hi;
+  return (uint)(-(c.x + c.y));
+}
+
+inline float16 spot_factor16(float16 cos_cutoff, float16 cos_inner, float16 c) {
+  float16 width = cos_inner - cos_cutoff;
+  float16 t = clamp((c - cos_cutoff) / select(width, (float16)(1.0f), width <= 0.0f), 0.0f, 1.0f);
+  float16 smooth = t * t * (3.0f - 2.0f * t);
+  float16 step = select((float16)(0.0f), (float16)(1.0f), c >= cos_cutoff);
+  return select(smooth, step, width <= 0.0f);
+}
+
+/* Same arguments as direct_lighting() (lighting.cl), lights as PCL_LF_* chunks. */
+inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global const float4* tri_verts,
+                                     __global const float* light_soa, uint chunks, float3 P, float3 N, float3 Ng,
+                                     float3 V, float3 origin_front, float3 origin_back, float3 kd, float3 ks,
+                                     float shininess, uint* shadow_rays) {
+  float16 acc_r = (float16)(0.0f), acc_g = (float16)(0.0f), acc_b = (float16)(0.0f);
+  uint rays = 0;
+  for (uint c = 0; c < chunks; ++c) {
+    __global const float* chunk = light_soa + c * (PCL_LF_COUNT * PCL_PACKET);
+    float16 kind = LF(PCL_LF_KIND);
+    int16 directional = kind == (float16)((float)PCL_LIGHT_DIRECTIONAL);
+    float16 dx = LF(PCL_LF_PX) - P.x, dy = LF(PCL_LF_PY) - P.y, dz = LF(PCL_LF_PZ) - P.z;
+    float16 r2 = dx * dx + dy * dy + dz * dz;
+    float16 r = sqrt(r2);
+    float16 ax = LF(PCL_LF_AX), ay = LF(PCL_LF_AY), az = LF(PCL_LF_AZ);
+    float16 lx = select(dx / r, -ax, directional), ly = select(dy / r, -ay, directional),
+            lz = select(dz / r, -az, directional);
+    float16 k = N.x * lx + N.y * ly + N.z * lz;
+    int16 active = (LF(PCL_LF_VALID) != 0.0f) & (k > 0.0f);
+    if (!any(active)) continue;
+    float16 scale = (float16)(1.0f);
+    float16 cl = -(ax * lx + ay * ly + az * lz); /* axis . (-l) */
+#if PHONGCL_HAS_SPOT
+    scale = select(scale, spot_factor16(LF(PCL_LF_COS_CUTOFF), LF(PCL_LF_COS_INNER), cl),
+                   kind == (float16)((float)PCL_LIGHT_SPOT));
+#endif
+#if PHONGCL_HAS_EMITTER
+    {
+      float16 ce = select(cl, fabs(cl), LF(PCL_LF_TWO_SIDED) != 0.0f);
+      scale = select(scale, ce, kind == (float16)((float)PCL_LIGHT_EMITTER));
+    }
+#endif
+    active &= scale > 0.0f;
+    scale = select(scale, scale / r2, LF(PCL_LF_INVERSE_SQUARE) != 0.0f);
+#if PHONGCL_SHADOWS
+    if (any(active)) {
+      RayPacket pk;
+      int16 front = (Ng.x * lx + Ng.y * ly + Ng.z * lz) >= 0.0f;
+      pk.ox = select((float16)(origin_back.x), (float16)(origin_front.x), front);
+      pk.oy = select((float16)(origin_back.y), (float16)(origin_front.y), front);
+      pk.oz = select((float16)(origin_back.z), (float16)(origin_front.z), front);
+      /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or the
+         unit direction to infinity for directional lights. */
+      pk.dx = select(LF(PCL_LF_PX) - pk.ox, lx, directional);
+      pk.dy = select(LF(PCL_LF_PY) - pk.oy, ly, directional);
+      pk.dz = select(LF(PCL_LF_PZ) - pk.oz, lz, directional);
+      pk.ix = 1.0f / pk.dx;
+      pk.iy = 1.0f / pk.dy;
+      pk.iz = 1.0f / pk.dz;
+      pk.tmax = select((float16)(1.0f - 1e-4f), (float16)(INFINITY), directional);
+      rays += count_lanes(active);
+      active &= ~packet_occluded(nodes, tri_verts, &pk, active);
+    }
+#endif
+    float16 diffuse = k * scale;
+    float16 spec = (float16)(0.0f);
+#if PHONGCL_SPECULAR
+#if PHONGCL_BLINN
+    float16 hx = lx + V.x, hy = ly + V.y, hz = lz + V.z;
+    float16 hl = sqrt(hx * hx + hy * hy + hz * hz);
+    float16 sp = fmax(0.0f, (N.x * hx + N.y * hy + N.z * hz) / hl);
+    sp = select(sp, (float16)(0.0f), hl == 0.0f);
+#else
+    float16 rx = 2.0f * k * N.x - lx, ry = 2.0f * k * N.y - ly, rz = 2.0f * k * N.z - lz;
+    float16 sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
+#endif
+    spec = pow(sp, (float16)(shininess)) * scale;
+#endif
+    float16 zero = (float16)(0.0f);
+    acc_r += select(zero, LF(PCL_LF_IR) * (kd.x * diffuse + ks.x * spec), active);
+    acc_g += select(zero, LF(PCL_LF_IG) * (kd.y * diffuse + ks.y * spec), active);
+    acc_b += select(zero, LF(PCL_LF_IB) * (kd.z * diffuse + ks.z * spec), active);
+  }
+  *shadow_rays += rays;
+  /* Fixed-order reduction of the 16 lanes. */
+  float8 r8 = acc_r.lo + acc_r.hi, g8 = acc_g.lo + acc_g.hi, b8 = acc_b.lo + acc_b.hi;
+  float4 r4 = r8.lo + r8.hi, g4 = g8.lo + g8.hi, b4 = b8.lo + b8.hi;
+  float2 r2_ = r4.lo + r4.hi, g2 = g4.lo + g4.hi, b2 = b4.lo + b4.hi;
+  return (float3)(r2_.x + r2_.y, g2.x + g2.y, b2.x + b2.y);
+}
+#undef LF

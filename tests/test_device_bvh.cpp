@@ -1,0 +1,125 @@
+// BVH traversal on the device equals a brute-force loop over every triangle (same primitive, same t, bitwise), for
+// 10,000 rays per mesh aimed at triangle interiors, edges and vertices; and rays aimed at the surface of a closed
+// mesh never slip through it (watertightness). DESIGN.md "Tests: Differential / Robustness".
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "bvh/bvh.h"
+#include "device_support.h"
+#include "mesh/mesh_io.h"
+#include "scene/shapes.h"
+
+namespace phongcl {
+namespace {
+
+struct RaySet {
+  std::vector<glm::vec4> origins, dirs;
+};
+
+std::vector<std::array<glm::vec3, 3>> to_float(const TriMesh& m) {
+  std::vector<std::array<glm::vec3, 3>> t;
+  for (const auto& f : m.triangles)
+    t.push_back({glm::vec3(m.positions[f[0]]), glm::vec3(m.positions[f[1]]), glm::vec3(m.positions[f[2]])});
+  return t;
+}
+
+// Rays from random points around the mesh towards a point of a random non-degenerate triangle: a third at
+// interiors, a third on edges, a third exactly at vertices.
+RaySet aimed_rays(const std::vector<std::array<glm::vec3, 3>>& tris, int count, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& t : tris)
+    for (const auto& p : t) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  const float size = glm::length(hi - lo);
+  std::vector<std::uint32_t> good;
+  for (std::uint32_t i = 0; i < tris.size(); ++i)
+    if (glm::length(glm::cross(tris[i][1] - tris[i][0], tris[i][2] - tris[i][0])) > 1e-12f * size * size)
+      good.push_back(i);
+  RaySet r;
+  for (int i = 0; i < count; ++i) {
+    const auto& t = tris[good[rng() % good.size()]];
+    glm::vec3 target;
+    const int kind = i % 3;
+    if (kind == 0) {
+      float a = u(rng), b = u(rng);
+      if (a + b > 1.0f) { a = 1.0f - a; b = 1.0f - b; }
+      target = t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0]);
+    } else if (kind == 1) {
+      const int e = static_cast<int>(rng() % 3);
+      target = glm::mix(t[e], t[(e + 1) % 3], u(rng));
+    } else {
+      target = t[rng() % 3];
+    }
+    glm::vec3 dir;
+    do {
+      dir = glm::vec3(u(rng), u(rng), u(rng)) * 2.0f - 1.0f;
+    } while (glm::dot(dir, dir) > 1.0f || glm::dot(dir, dir) < 1e-4f);
+    const glm::vec3 origin = target + glm::normalize(dir) * size * (0.5f + 2.0f * u(rng));
+    r.origins.push_back(glm::vec4(origin, INFINITY));
+    r.dirs.push_back(glm::vec4(target - origin, 0.0f));
+  }
+  return r;
+}
+
+struct Comparison {
+  int mismatched_triangle = 0, mismatched_t = 0, mismatched_any = 0, misses = 0;
+};
+
+Comparison compare_bvh_with_brute(const std::vector<std::array<glm::vec3, 3>>& tris, int rays, std::uint32_t seed) {
+  const Bvh bvh = build_bvh(tris);
+  std::vector<glm::vec4> tv;  // triangles in BVH order, as the renderer packs them
+  for (std::uint32_t src : bvh.triangle_order)
+    for (int k = 0; k < 3; ++k) tv.push_back(glm::vec4(tris[src][k], 0.0f));
+  const RaySet r = aimed_rays(tris, rays, seed);
+  const TraceResult a = test::device().trace_rays(bvh.nodes, tv, r.origins, r.dirs);
+  const TraceResult b = test::device().trace_rays_brute(tv, r.origins, r.dirs);
+  Comparison c;
+  for (int i = 0; i < rays; ++i) {
+    c.mismatched_triangle += a.triangle[i] != b.triangle[i];
+    c.mismatched_t += std::memcmp(&a.t[i], &b.t[i], sizeof(float)) != 0;
+    c.mismatched_any += a.any[i] != b.any[i] || a.any[i] != (b.triangle[i] != ~0u);
+    c.misses += b.triangle[i] == ~0u;
+  }
+  return c;
+}
+
+void expect_equal_to_brute(const std::vector<std::array<glm::vec3, 3>>& tris, bool closed, const char* name) {
+  const Comparison c = compare_bvh_with_brute(tris, 10000, 7);
+  EXPECT_EQ(c.mismatched_triangle, 0) << name;
+  EXPECT_EQ(c.mismatched_t, 0) << name;
+  EXPECT_EQ(c.mismatched_any, 0) << name;
+  // A ray aimed at a point of a closed surface crosses it at or before that point.
+  if (closed) EXPECT_EQ(c.misses, 0) << name;
+  std::printf("%s: %zu triangles, 10000 rays, %d misses\n", name, tris.size(), c.misses);
+}
+
+}  // namespace
+
+TEST(DeviceBvh, IcosphereEqualsBruteForceAndIsWatertight) {
+  expect_equal_to_brute(to_float(make_icosphere({0.3, -0.2, 0.1}, 1.5, 4)), true, "icosphere s=4");
+}
+
+TEST(DeviceBvh, BoxEqualsBruteForceAndIsWatertight) {
+  expect_equal_to_brute(to_float(make_box({-1, -2, -0.5}, {1, 0.5, 3})), true, "box");
+}
+
+TEST(DeviceBvh, CgalMeshesEqualBruteForce) {
+  // bunny00, fandisk and knot1 are closed (no boundary or non-manifold edge); degtri_sliding is an open strip.
+  for (const char* name : {"bunny00", "fandisk", "knot1", "degtri_sliding"}) {
+    const auto file = test::data_dir() / "cgal" / (std::string(name) + ".off");
+    expect_equal_to_brute(to_float(load_mesh(file)), std::string(name) != "degtri_sliding", name);
+  }
+}
+
+TEST(DeviceBvh, FarFromOriginEqualsBruteForce) {
+  // Geometry at 1e4: float spacing there is 1e-3, the test must still agree bit for bit and not leak.
+  expect_equal_to_brute(to_float(make_icosphere({1e4, -2e4, 5e3}, 3.0, 3)), true, "icosphere at 1e4");
+}
+
+}  // namespace phongcl
