@@ -8,6 +8,8 @@
 #include <optional>
 #include <sstream>
 
+#include "bench/kernel_bench.h"
+#include "bench/sample_sweep.h"
 #include "cl/cl_renderer.h"
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -120,6 +122,79 @@ int run_render(const RenderArgs& a, const std::string& command) {
   return exit_ok;
 }
 
+struct BenchArgs {
+  std::string scene, variants = "packets,scalar", json, csv, platform, device;
+  int width = 0, height = 0, repeat = 5;
+  long long samples = 0;
+};
+
+void write_outputs(const std::string& json_file, const std::string& json, const std::string& csv_file,
+                   const std::string& csv) {
+  if (!json_file.empty()) write_text_file_atomic(json_file, json);
+  if (!csv_file.empty()) write_text_file_atomic(csv_file, csv);
+}
+
+int run_bench(const BenchArgs& a) {
+  if (a.repeat < 1) throw UsageError("--repeat: expected at least 1");
+  SceneOverrides ov;
+  ov.width = a.width;
+  ov.height = a.height;
+  ov.samples = static_cast<std::uint32_t>(a.samples);
+  const auto variants = parse_variants(a.variants);
+  PreparedScene prepared = prepare_scene(a.scene, ov);
+  ClRenderer renderer(DeviceSelection{a.platform, a.device});
+  const auto rows = run_kernel_bench(renderer, prepared, variants, a.repeat);
+  std::printf("%s: %dx%d, %zu triangles, %zu point lights, %d repetitions (interleaved), device %s\n",
+              a.scene.c_str(), prepared.scene.camera.width, prepared.scene.camera.height,
+              prepared.geometry.triangles.size(), prepared.lights.samples.size(), a.repeat,
+              renderer.device_name().c_str());
+  std::fputs(bench_table(rows).c_str(), stdout);
+  write_outputs(a.json, bench_json(rows, a.scene, renderer.device_name()), a.csv, bench_csv(rows));
+  return exit_ok;
+}
+
+struct SweepArgs {
+  std::string scene, samples = "4,16,64,256", sampling = "stratified", reference, json, csv, platform, device;
+  int width = 0, height = 0, repeat = 3;
+  long long reference_samples = 4096;
+};
+
+template <class T, class F>
+std::vector<T> parse_list(const std::string& text, const char* option, F parse_one) {
+  std::vector<T> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(parse_one(item));
+  if (out.empty()) throw UsageError(std::string(option) + ": empty list");
+  return out;
+}
+
+int run_sweep_command(const SweepArgs& a) {
+  SweepOptions o;
+  o.samples = parse_list<std::uint32_t>(a.samples, "--samples", [](const std::string& s) {
+    char* end = nullptr;
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (*end || v < 1 || v > 16777216) throw UsageError("--samples: expected counts 1 ... 16777216, got '" + s + "'");
+    return static_cast<std::uint32_t>(v);
+  });
+  o.patterns = parse_list<Sampling>(a.sampling, "--sampling", parse_sampling);
+  if (a.reference_samples < 1 || a.reference_samples > 16777216)
+    throw UsageError("--reference-samples: expected 1 ... 16777216");
+  o.reference_samples = static_cast<std::uint32_t>(a.reference_samples);
+  if (!a.reference.empty()) o.reference_image = a.reference;
+  o.repeat = a.repeat;
+  o.size.width = a.width;
+  o.size.height = a.height;
+  ClRenderer renderer(DeviceSelection{a.platform, a.device});
+  const auto pts = run_sweep(renderer, a.scene, o);
+  std::printf("%s: error against %s\n", a.scene.c_str(),
+              a.reference.empty() ? ("stratified, " + std::to_string(a.reference_samples) + " samples per light").c_str()
+                                  : a.reference.c_str());
+  std::fputs(sweep_table(pts).c_str(), stdout);
+  write_outputs(a.json, sweep_json(pts, a.scene), a.csv, sweep_csv(pts));
+  return exit_ok;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"phongcl: an OpenCL Phong renderer (SCENE_FORMAT.md version 1)"};
   app.require_subcommand(1);
@@ -146,6 +221,34 @@ int run(int argc, char** argv) {
 
   CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
 
+  BenchArgs ba;
+  CLI::App* bench = app.add_subcommand("bench", "time kernel variants of a scene in one run (medians, ratios)");
+  bench->add_option("scene", ba.scene, "scene file")->required();
+  bench->add_option("--variants", ba.variants, "comma list of packets|scalar[@WxH] (default packets,scalar)");
+  bench->add_option("--repeat", ba.repeat, "repetitions per variant (default 5)");
+  bench->add_option("--width", ba.width, "override the camera width");
+  bench->add_option("--height", ba.height, "override the camera height");
+  bench->add_option("--samples", ba.samples, "override the sample count of area and volume lights");
+  bench->add_option("--json", ba.json, "write the table as JSON");
+  bench->add_option("--csv", ba.csv, "write the table as CSV");
+  bench->add_option("--platform", ba.platform, "OpenCL platform: index or name substring");
+  bench->add_option("--device", ba.device, "OpenCL device: index or name substring");
+
+  SweepArgs sa;
+  CLI::App* sweep = app.add_subcommand("sweep", "speed against error over light-sample counts and patterns");
+  sweep->add_option("scene", sa.scene, "scene file")->required();
+  sweep->add_option("--samples", sa.samples, "comma list of sample counts (default 4,16,64,256)");
+  sweep->add_option("--sampling", sa.sampling, "comma list of patterns (default stratified)");
+  sweep->add_option("--reference", sa.reference, "reference image (default: a render with --reference-samples)");
+  sweep->add_option("--reference-samples", sa.reference_samples, "samples per light of the reference (4096)");
+  sweep->add_option("--repeat", sa.repeat, "repetitions per point (default 3)");
+  sweep->add_option("--width", sa.width, "override the camera width");
+  sweep->add_option("--height", sa.height, "override the camera height");
+  sweep->add_option("--json", sa.json, "write the table as JSON");
+  sweep->add_option("--csv", sa.csv, "write the table as CSV");
+  sweep->add_option("--platform", sa.platform, "OpenCL platform: index or name substring");
+  sweep->add_option("--device", sa.device, "OpenCL device: index or name substring");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -160,6 +263,8 @@ int run(int argc, char** argv) {
     if (ra.samples == 0 && render->count("--samples")) throw UsageError("--samples: expected 1 ... 16777216");
     return run_render(ra, command);
   }
+  if (*bench) return run_bench(ba);
+  if (*sweep) return run_sweep_command(sa);
   if (*devices) {
     std::cout << list_devices();
     return exit_ok;

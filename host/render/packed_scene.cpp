@@ -1,6 +1,7 @@
 // Packs a prepared scene into kernel buffers (render/packed_scene.h).
 #include "render/packed_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -15,7 +16,51 @@ void store3(float* dst, const glm::dvec3& v) {
 }
 glm::vec4 to_vec4(const glm::dvec3& v) { return glm::vec4(glm::vec3(v), 0.0f); }
 
+// Spreads the low 10 bits of v to every third bit (Morton code helper).
+std::uint32_t spread_bits(std::uint32_t v) {
+  v &= 0x3ffu;
+  v = (v | (v << 16)) & 0x030000ffu;
+  v = (v | (v << 8)) & 0x0300f00fu;
+  v = (v | (v << 4)) & 0x030c30c3u;
+  v = (v | (v << 2)) & 0x09249249u;
+  return v;
+}
+
 }  // namespace
+
+std::vector<std::uint32_t> packet_order(const ExpandedLights& lights) {
+  // The samples of each light, in Morton order of their positions within that light's bounds: the 16 samples of a
+  // packet then lie close together, so its 16 shadow rays are coherent and visit nearly the same BVH nodes. The
+  // order changes only the order of the per-pixel sum, not which samples are used.
+  const auto& s = lights.samples;
+  std::vector<std::uint32_t> order(s.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::size_t begin = 0;
+  while (begin < s.size()) {
+    std::size_t end = begin;
+    glm::dvec3 lo(1e300), hi(-1e300);
+    while (end < s.size() && s[end].light == s[begin].light) {
+      lo = glm::min(lo, s[end].position);
+      hi = glm::max(hi, s[end].position);
+      ++end;
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed;
+    for (std::size_t i = begin; i < end; ++i) {
+      std::uint32_t code = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double extent = hi[k] - lo[k];
+        const double u = extent > 0 ? (s[i].position[k] - lo[k]) / extent : 0.0;
+        code |= spread_bits(static_cast<std::uint32_t>(std::min(1023.0, std::max(0.0, u * 1023.0)))) << k;
+      }
+      keyed.emplace_back(code, static_cast<std::uint32_t>(i));
+    }
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t i = begin; i < end; ++i) order[i] = keyed[i - begin].second;
+    begin = end;
+  }
+  return order;
+}
 
 PclCamera pack_camera(const Camera& c) {
   const glm::dvec3 f = glm::normalize(c.target - c.eye);
@@ -96,7 +141,8 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
   }
 
   p.lights.reserve(lights.samples.size());
-  for (const auto& s : lights.samples) {
+  for (std::uint32_t index : packet_order(lights)) {
+    const LightSample& s = lights.samples[index];
     PclLight l{};
     store3(l.position, s.position);
     store3(l.intensity, s.intensity);

@@ -41,6 +41,9 @@ PclCamera pack_camera(const Camera& camera);
 PackedScene pack_scene(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights,
                        const Bvh& bvh);
 
+// The order the kernels get light samples in: each light's samples grouped, in Morton order of position.
+std::vector<std::uint32_t> packet_order(const ExpandedLights& lights);
+
 // World-space float triangles in original order (the BVH builder's input).
 std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& geometry);
 

@@ -1,0 +1,102 @@
+// Sample-count sweep: speed against error (bench/sample_sweep.h).
+#include "bench/sample_sweep.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/interrupt.h"
+#include "image/image_io.h"
+#include "render/prepared_scene.h"
+
+namespace phongcl {
+namespace {
+Image render_with(ClRenderer& r, const std::filesystem::path& file, SceneOverrides ov, RenderStats& st) {
+  PreparedScene p = prepare_scene(file, ov);
+  return r.render(p.packed, LaunchOptions{}, st);
+}
+}  // namespace
+
+std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o) {
+  Image reference;
+  if (o.reference_image) {
+    reference = read_image(*o.reference_image);
+  } else {
+    SceneOverrides ov = o.size;
+    ov.samples = o.reference_samples;
+    ov.has_sampling = true;
+    ov.sampling = Sampling::stratified;
+    RenderStats st;
+    reference = render_with(renderer, file, ov, st);
+  }
+  std::vector<SweepPoint> points;
+  for (Sampling pattern : o.patterns)
+    for (std::uint32_t n : o.samples) {
+      throw_if_interrupted();
+      SceneOverrides ov = o.size;
+      ov.samples = n;
+      ov.has_sampling = true;
+      ov.sampling = pattern;
+      PreparedScene p = prepare_scene(file, ov);
+      SweepPoint pt;
+      pt.sampling = to_string(pattern);
+      pt.samples_requested = n;
+      pt.point_lights = p.lights.samples.size();
+      std::vector<double> secs;
+      Image img;
+      for (int rep = 0; rep < std::max(1, o.repeat); ++rep) {
+        RenderStats st;
+        img = renderer.render(p.packed, LaunchOptions{}, st);
+        secs.push_back(st.seconds.render);
+        pt.shadow_rays = st.shadow_rays;
+      }
+      std::sort(secs.begin(), secs.end());
+      pt.median_seconds = secs[secs.size() / 2];
+      pt.error = compare_images(img, reference);
+      points.push_back(pt);
+    }
+  return points;
+}
+
+std::string sweep_table(const std::vector<SweepPoint>& pts) {
+  std::ostringstream o;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-11s %8s %12s %10s %12s %12s %9s\n", "sampling", "samples", "point_lights",
+                "median_s", "rmse", "max_abs", "psnr_dB");
+  o << line;
+  for (const auto& p : pts) {
+    std::snprintf(line, sizeof line, "%-11s %8u %12llu %10.4f %12.4g %12.4g %9.2f\n", p.sampling.c_str(),
+                  p.samples_requested, static_cast<unsigned long long>(p.point_lights), p.median_seconds,
+                  p.error.rmse, p.error.max_abs, p.error.psnr);
+    o << line;
+  }
+  return o.str();
+}
+
+std::string sweep_csv(const std::vector<SweepPoint>& pts) {
+  std::ostringstream o;
+  o << "sampling,samples,point_lights,shadow_rays,median_seconds,rmse,max_abs,psnr\n";
+  for (const auto& p : pts)
+    o << p.sampling << ',' << p.samples_requested << ',' << p.point_lights << ',' << p.shadow_rays << ','
+      << p.median_seconds << ',' << p.error.rmse << ',' << p.error.max_abs << ',' << p.error.psnr << '\n';
+  return o.str();
+}
+
+std::string sweep_json(const std::vector<SweepPoint>& pts, const std::string& scene) {
+  nlohmann::json j;
+  j["scene"] = scene;
+  for (const auto& p : pts)
+    j["points"].push_back({{"sampling", p.sampling},
+                           {"samples", p.samples_requested},
+                           {"point_lights", p.point_lights},
+                           {"shadow_rays", p.shadow_rays},
+                           {"median_seconds", p.median_seconds},
+                           {"rmse", p.error.rmse},
+                           {"max_abs", p.error.max_abs},
+                           {"psnr", p.error.psnr}});
+  return j.dump(2) + "\n";
+}
+
+}  // namespace phongcl

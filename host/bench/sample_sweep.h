@@ -1,0 +1,40 @@
+// `phongcl sweep`: speed against error. The scene is rendered with each light-sample count (and pattern) of a list;
+// each image is compared with a reference (an image file, or the same scene rendered with many more samples), so
+// the table shows what each sample count costs and what it buys.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cl/cl_renderer.h"
+#include "image/image_compare.h"
+#include "scene/scene.h"
+
+namespace phongcl {
+
+struct SweepPoint {
+  std::string sampling;
+  std::uint32_t samples_requested = 0;
+  std::uint64_t point_lights = 0, shadow_rays = 0;
+  double median_seconds = 0;
+  ImageError error;
+};
+
+struct SweepOptions {
+  std::vector<std::uint32_t> samples;
+  std::vector<Sampling> patterns;
+  std::uint32_t reference_samples = 0;     // used when no reference image is given
+  std::optional<std::filesystem::path> reference_image;
+  int repeat = 3;
+  SceneOverrides size;                     // width/height overrides
+};
+
+std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& scene_file,
+                                  const SweepOptions& options);
+std::string sweep_table(const std::vector<SweepPoint>& points);
+std::string sweep_csv(const std::vector<SweepPoint>& points);
+std::string sweep_json(const std::vector<SweepPoint>& points, const std::string& scene);
+
+}  // namespace phongcl
