@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <functional>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "core/interrupt.h"
 #include "image/image_compare.h"
 #include "image/image_io.h"
+#include "normals/normals_command.h"
 #include "reference/reference_renderer.h"
 #include "render/prepared_scene.h"
 #include "render/stats_json.h"
@@ -221,6 +223,9 @@ int run(int argc, char** argv) {
 
   CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
 
+  std::function<int()> normals_action;
+  add_normals_command(app, normals_action);
+
   BenchArgs ba;
   CLI::App* bench = app.add_subcommand("bench", "time kernel variants of a scene in one run (medians, ratios)");
   bench->add_option("scene", ba.scene, "scene file")->required();
@@ -257,6 +262,7 @@ int run(int argc, char** argv) {
     app.exit(e);
     return exit_usage;
   }
+  if (normals_action) return normals_action();
   if (*render) {
     if (ra.width == 0 && render->count("--width")) throw UsageError("--width: expected 1 ... 16384");
     if (ra.height == 0 && render->count("--height")) throw UsageError("--height: expected 1 ... 16384");

@@ -1,6 +1,6 @@
 /* Ray/box and ray/triangle tests. Triangles: the watertight test of Woop, Benthin and Wald 2013 ("Watertight
    Ray/Triangle Intersection", JCGT 2(1)), with the double-precision fallback for edge-on cases. Boxes: the slab
-   test with the conservative tmax scaling of Ize 2013 ("Robust BVH Ray Traversal", JCGT 2(2)). */
+   test made conservative in the spirit of Ize 2013 ("Robust BVH Ray Traversal", JCGT 2(2)). */
 
 /* Per-ray constants of the watertight test: the axis permutation (kz the dominant axis of d) and the shear. */
 typedef struct {
@@ -72,6 +72,9 @@ inline float intersect_box(const RayPre* r, __global const PclBvhNode* node, flo
   float3 t1 = (bmax - o) * r->inv_dir;
   float3 tn = fmin(t0, t1), tf = fmax(t0, t1);
   float enter = fmax(fmax(tn.x, tn.y), fmax(tn.z, tmin));
-  float leave = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax)) * 1.0000004f;
-  return (enter <= leave) ? enter : INFINITY;
+  float leave = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax));
+  /* Conservative by 2^-19 relative (~16 ulps) on both ends: a triangle hit exactly at a box corner (a ray through a
+     vertex) must never lose its leaf to rounding, or the closest hit would depend on the tree (the test of
+     1 + 2 gamma(3) alone, Ize 2013, missed such hits in tests/test_device_bvh.cpp). */
+  return (enter - fabs(enter) * 0x1p-19f <= leave + fabs(leave) * 0x1p-19f) ? enter : INFINITY;
 }

@@ -1,6 +1,10 @@
 /* The entry points of the wavefront (DESIGN.md): primary_hits (camera rays, closest hit, hit buffer),
    gouraud_vertices (per-vertex lighting of gouraud objects), shade (per-pixel lighting and the final colour), plus
    the probes the device tests use (layout_probe, trace_rays). SCENE_FORMAT.md "Camera", "Shading", "Lights". */
+/* No contraction of a*b - c*d into fma anywhere: the watertight triangle tests rely on the edge function of a shared
+   edge being computed bit-identically (exactly negated) from both triangles, and fma(a, b, -c*d) is not
+   antisymmetric. Measured: with contraction, 286 of 194,149 rays aimed at edges of a planar grid slipped through. */
+#pragma OPENCL FP_CONTRACT OFF
 #include "shared/types.h"
 #include "features.h"
 #include "intersect.cl"
@@ -234,7 +238,7 @@ __kernel void trace_rays_brute(__global const float4* tri_verts, uint tri_count,
     float3 b;
     if (intersect_triangle(&r, tri_verts[3 * k], tri_verts[3 * k + 1], tri_verts[3 * k + 2], 0.0f, tmax, &t, &b)) {
       hit_any = 1;
-      if (t < best || (t == best && best_tri == 0xffffffffu)) {
+      if (t < best || best_tri == 0xffffffffu) {
         best = t;
         best_tri = k;
       }

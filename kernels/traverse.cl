@@ -27,9 +27,11 @@ inline int trace_closest(__global const PclBvhNode* nodes, __global const float4
         float3 b;
         /* Ties (a ray through a shared edge or vertex) go to the lowest triangle index, so that the result does
            not depend on the traversal order: the closest hit is the least (t, index). */
+        /* The test's own bound is loosened (its scaled comparison can reject t == best by rounding); the
+           (t, index) order is then decided on t itself. */
         if (intersect_triangle(&r, tri_verts[3 * i], tri_verts[3 * i + 1], tri_verts[3 * i + 2], 0.0f,
-                               nextafter(best, INFINITY), &t, &b) &&
-            (t < best || !found || i < hit->triangle)) {
+                               best * 1.0000005f, &t, &b) &&
+            (t < best || (t == best && (!found || i < hit->triangle)))) {
           best = t;
           found = 1;
           hit->t = t;
@@ -39,8 +41,8 @@ inline int trace_closest(__global const PclBvhNode* nodes, __global const float4
       }
     } else {
       uint c0 = n->first, c1 = n->first + 1u;
-      float e0 = intersect_box(&r, &nodes[c0], 0.0f, nextafter(best, INFINITY));
-      float e1 = intersect_box(&r, &nodes[c1], 0.0f, nextafter(best, INFINITY));
+      float e0 = intersect_box(&r, &nodes[c0], 0.0f, best);
+      float e1 = intersect_box(&r, &nodes[c1], 0.0f, best);
       if (e0 != INFINITY && e1 != INFINITY) {
         uint near_c = (e1 < e0) ? c1 : c0, far_c = (e1 < e0) ? c0 : c1;
         stack[sp++] = far_c;

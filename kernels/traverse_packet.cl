@@ -19,9 +19,9 @@ inline int16 packet_box(const RayPacket* r, __global const PclBvhNode* n, int16 
   float16 t0y = ((float16)(n->bmin[1]) - r->oy) * r->iy, t1y = ((float16)(n->bmax[1]) - r->oy) * r->iy;
   float16 t0z = ((float16)(n->bmin[2]) - r->oz) * r->iz, t1z = ((float16)(n->bmax[2]) - r->oz) * r->iz;
   float16 enter = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), (float16)(0.0f)));
-  /* Ize 2013: scale the exit distance by 1 + 2 gamma(3) so that rounding never culls a box the ray touches. */
-  float16 leave = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmin(fmax(t0z, t1z), r->tmax)) * 1.0000004f;
-  return alive & (enter <= leave);
+  float16 leave = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmin(fmax(t0z, t1z), r->tmax));
+  /* Conservative by 2^-19 relative on both ends, as intersect_box(): rounding never culls a box the ray touches. */
+  return alive & (enter - fabs(enter) * 0x1p-19f <= leave + fabs(leave) * 0x1p-19f);
 }
 
 /* Lanes of `alive` whose ray hits the triangle with 0 < t < tmax. */

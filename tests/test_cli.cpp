@@ -68,7 +68,7 @@ class Cli : public ::testing::Test {
   fs::path dir_;
 };
 
-const char* sphere = R"({"shape": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"})";
+const char* sphere = R"({"shape": "sphere", "center": [0, 0, 0], "radius": 1, "subdivisions": 0, "material": "m"})";
 
 TEST_F(Cli, RendersAndWritesStats) {
   const auto f = write("ok.json", scene(sphere));

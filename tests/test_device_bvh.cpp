@@ -84,7 +84,9 @@ Comparison compare_bvh_with_brute(const std::vector<std::array<glm::vec3, 3>>& t
     c.mismatched_triangle += a.triangle[i] != b.triangle[i];
     c.mismatched_t += std::memcmp(&a.t[i], &b.t[i], sizeof(float)) != 0;
     c.mismatched_any += a.any[i] != b.any[i] || a.any[i] != (b.triangle[i] != ~0u);
-    c.misses += b.triangle[i] == ~0u;
+    // Only interior targets count: o + d is not exactly the target (both are rounded), so a ray aimed at a convex
+    // edge or corner may rightly pass just outside it. Cracks between triangles are tested on a planar grid below.
+    if (i % 3 == 0) c.misses += b.triangle[i] == ~0u;
   }
   return c;
 }
@@ -117,9 +119,57 @@ TEST(DeviceBvh, CgalMeshesEqualBruteForce) {
   }
 }
 
+TEST(DeviceBvh, NoCracksBetweenCoplanarTriangles) {
+  // A jittered planar grid seen from above: every ray aimed at it, at edges too (rounded off the edge onto one of
+  // the two coplanar neighbours), must hit: a miss is a crack. Edge targets are counted here.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  const int n = 24;
+  std::vector<glm::vec3> p;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      p.emplace_back(i + (i % n ? u(rng) : 0.0f), 0.0f, j + (j % n ? u(rng) : 0.0f));
+  std::vector<std::array<glm::vec3, 3>> tris;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+      if (rng() % 2) {
+        tris.push_back({p[a], p[b], p[d]});
+        tris.push_back({p[a], p[d], p[c]});
+      } else {
+        tris.push_back({p[a], p[b], p[c]});
+        tris.push_back({p[b], p[d], p[c]});
+      }
+    }
+  const Bvh bvh = build_bvh(tris);
+  std::vector<glm::vec4> tv;
+  for (std::uint32_t src : bvh.triangle_order)
+    for (int k = 0; k < 3; ++k) tv.push_back(glm::vec4(tris[src][k], 0.0f));
+  RaySet r = aimed_rays(tris, 10000, 11);
+  int interior_edges = 0;
+  for (std::size_t i = 0; i < r.origins.size(); ++i) {
+    // Every origin above the plane, and only targets off the grid's outer boundary.
+    glm::vec3 target = glm::vec3(r.origins[i]) + glm::vec3(r.dirs[i]);
+    glm::vec3 o = target + glm::vec3(0.3f * u(rng), 1.0f + std::fabs(u(rng)), 0.3f * u(rng)) * 5.0f;
+    r.origins[i] = glm::vec4(o, INFINITY);
+    r.dirs[i] = glm::vec4(target - o, 0.0f);
+    interior_edges += target.x > 0.01f && target.x < n - 0.01f && target.z > 0.01f && target.z < n - 0.01f;
+  }
+  const TraceResult a = test::device().trace_rays(bvh.nodes, tv, r.origins, r.dirs);
+  int misses = 0;
+  for (std::size_t i = 0; i < r.origins.size(); ++i) {
+    glm::vec3 target = glm::vec3(r.origins[i]) + glm::vec3(r.dirs[i]);
+    const bool inside = target.x > 0.01f && target.x < n - 0.01f && target.z > 0.01f && target.z < n - 0.01f;
+    misses += inside && a.triangle[i] == ~0u;
+  }
+  EXPECT_GT(interior_edges, 9000);
+  EXPECT_EQ(misses, 0);
+}
+
 TEST(DeviceBvh, FarFromOriginEqualsBruteForce) {
-  // Geometry at 1e4: float spacing there is 1e-3, the test must still agree bit for bit and not leak.
-  expect_equal_to_brute(to_float(make_icosphere({1e4, -2e4, 5e3}, 3.0, 3)), true, "icosphere at 1e4");
+  // Geometry at 1e4: float spacing there is 1e-3, and BVH and brute force must still agree bit for bit. (Targets are
+  // rounded by 1e-3 there, off the surface, so misses are not counted.)
+  expect_equal_to_brute(to_float(make_icosphere({1e4, -2e4, 5e3}, 3.0, 3)), false, "icosphere at 1e4");
 }
 
 }  // namespace phongcl

@@ -11,6 +11,8 @@
 //   max      |e1 x e2| / (|e1|^2 |e2|^2)           (Max 1999, "Weights for computing vertex normals from facet
 //                                                   normals": exact for vertices whose neighbours lie on a sphere)
 // A face with |(p1 - p0) x (p2 - p0)| <= 1e-12 |p1 - p0| |p2 - p0| is degenerate: weight 0, never a crease.
+// The per-face work (normal, degeneracy, weights; the angle through a Cephes atan instead of libm's atan2) is the
+// shared kernel of normals/face_kernel.h, computed from the face's edges in double (a local origin at p0).
 //
 // Fans: the corners of a vertex joined across non-crease interior edges (union-find over corners, edges found by
 // sorting 64-bit edge keys, so no adjacency structure and no OpenMesh circulators). Choices where the contract is
@@ -29,23 +31,14 @@
 #include <string>
 
 #include "core/error.h"
+#include "normals/face_kernel.h"
 
 namespace phongcl {
 namespace {
 
 using glm::dvec3;
 
-constexpr double degenerate_ratio = 1e-12;
 constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
-
-// normalize() that never makes NaN: zero stays zero, tiny or huge vectors are rescaled first (their squared length
-// could under- or overflow).
-dvec3 safe_normalize(const dvec3& v) {
-  const double m = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
-  if (!(m > 0.0) || !std::isfinite(m)) return dvec3(0.0);
-  const dvec3 s = v / m;
-  return s / std::sqrt(glm::dot(s, s));
-}
 
 // |v| without overflow or underflow in the squared length (coordinates up to ~1e300 and down to subnormals).
 double robust_length(const dvec3& v) {
@@ -87,34 +80,20 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
   for (const auto& t : T)
     PHONGCL_CHECK(t[0] < nv && t[1] < nv && t[2] < nv, "triangle index out of range");
 
-  // Unit face normals (zero for degenerate faces) and the corner weights.
+  // Unit face normals (zero for degenerate faces) and the corner weights: the shared kernel (normals/face_kernel.h),
+  // so the comparison tool's fast path gives the same bits.
   std::vector<dvec3> face_normal(nt);
   std::vector<double> weight(3 * nt);
-  for (std::size_t f = 0; f < nt; ++f) {
-    const dvec3 p0 = P[T[f][0]], p1 = P[T[f][1]], p2 = P[T[f][2]];
-    const dvec3 c = glm::cross(p1 - p0, p2 - p0);
-    const double len = robust_length(c);
-    const bool degenerate = !(len > degenerate_ratio * robust_length(p1 - p0) * robust_length(p2 - p0)) ||
-                            !std::isfinite(len);
-    face_normal[f] = degenerate ? dvec3(0.0) : safe_normalize(c);
-    for (int k = 0; k < 3; ++k) {
-      double w = 0.0;
-      if (!degenerate) {
-        const dvec3 v = P[T[f][k]];
-        const dvec3 e1 = P[T[f][(k + 1) % 3]] - v, e2 = P[T[f][(k + 2) % 3]] - v;
-        switch (weighting) {
-          case NormalWeighting::uniform: w = 1.0; break;
-          case NormalWeighting::area: w = len; break;
-          case NormalWeighting::angle: w = std::atan2(robust_length(glm::cross(e1, e2)), glm::dot(e1, e2)); break;
-          case NormalWeighting::max:
-            // Divided in two steps so that |e1|^2 |e2|^2 cannot overflow where the quotient is representable.
-            w = robust_length(glm::cross(e1, e2)) / glm::dot(e1, e1) / glm::dot(e2, e2);
-            break;
-          case NormalWeighting::file: break;
-        }
-        if (!std::isfinite(w)) w = 0.0;  // e.g. Max's weight for a needle whose edges underflow
-      }
-      weight[3 * f + static_cast<std::size_t>(k)] = w;
+  normals_detail::FaceBlock block;
+  for (std::size_t first = 0; first < nt; first += normals_detail::face_block_size) {
+    const std::size_t count = std::min(normals_detail::face_block_size, nt - first);
+    normals_detail::face_block(weighting, P.data(), T.data(), nullptr, first, count, block);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t f = first + i;
+      face_normal[f] = dvec3(block.nx[i], block.ny[i], block.nz[i]);
+      weight[3 * f] = block.w0[i];
+      weight[3 * f + 1] = block.w1[i];
+      weight[3 * f + 2] = block.w2[i];
     }
   }
 
@@ -192,7 +171,7 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
   // Weighted sums in corner order, then normalised (zero stays exactly zero).
   out.normals.assign(out.fan_vertex.size(), dvec3(0.0));
   for (std::size_t c = 0; c < 3 * nt; ++c) out.normals[fan_of_corner[c]] += weight[c] * face_normal[c / 3];
-  for (auto& n : out.normals) n = safe_normalize(n);
+  for (auto& n : out.normals) n = normals_detail::unit_or_zero(n);
 
   out.corners.resize(nt);
   for (std::size_t f = 0; f < nt; ++f)
@@ -218,7 +197,7 @@ CornerNormals file_normals(const TriMesh& mesh) {
     if (fan[v] == none) continue;
     fan[v] = static_cast<std::uint32_t>(out.fan_vertex.size());
     out.fan_vertex.push_back(static_cast<std::uint32_t>(v));
-    out.normals.push_back(safe_normalize(mesh.normals[v]));
+    out.normals.push_back(normals_detail::unit_or_zero(mesh.normals[v]));
   }
   out.corners.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) out.corners.push_back({fan[t[0]], fan[t[1]], fan[t[2]]});

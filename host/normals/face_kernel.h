@@ -1,0 +1,178 @@
+// The one per-face kernel of every vertex-normal weighting (SCENE_FORMAT.md "Vertex normals"): unit face normal,
+// the contract's degeneracy test and the three corner weights, in double, from the face's own edges (so relative
+// to a local origin, its first vertex: absolute coordinates never enter a cross product). Used by the render
+// path (mesh/vertex_normals.cpp) and the comparison tool's fast path (normals/fast_normals.cpp), so both give the
+// same bits.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "scene/scene.h"
+
+namespace phongcl::normals_detail {
+
+using glm::dvec3;
+
+// Edges whose largest component lies in [2^-100, 2^100] are computed directly: no product of squared edge lengths
+// used below (Max: |e1|²|e2|²|e3|² ≈ m⁶ ≤ 2^600) can overflow or underflow. Outside, the face is scaled by an exact
+// power of two first (face_kernel_scaled).
+inline constexpr double kernel_small = 0x1p-100, kernel_large = 0x1p100;
+// SCENE_FORMAT.md: degenerate when |c| <= 1e-12 |e1| |e2|, tested squared.
+inline constexpr double degenerate_ratio_sq = 1e-24;
+
+// atan2(y, x) for y > 0 (the corner angle from |e1 x e2| and e1 . e2): Cephes' atan (Moshier; rational 4/5
+// approximation on |t| <= 0.66, relative error about 1e-16) after folding into [0, 1] by swapping y and |x|. Written
+// without branches (selects only) so that the face loop vectorises; libm's atan2 with its unpredictable branches
+// made the angle weighting four times slower than the uniform one. The result is within a few ulps of atan2.
+inline double corner_angle(double y, double x) {
+  constexpr double pi = 3.14159265358979323846, pi_2 = 1.57079632679489661923, pi_4 = 0.78539816339744830962;
+  constexpr double morebits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
+  // Every operation runs unconditionally and is then selected: a conditional floating-point operation "could trap"
+  // (GCC's default -ftrapping-math) and would stop the if-conversion that the vectoriser needs.
+  const double ax = std::fabs(x);
+  const bool swap = y > ax;
+  const double lo = swap ? ax : y, hi = swap ? y : ax;
+  // a = lo / hi in [0, 1]; above 0.66 use atan(a) = pi/4 + atan((lo - hi) / (lo + hi)).
+  const double hi66 = 0.66 * hi, diff = lo - hi, sum = lo + hi;
+  const bool reduce = lo > hi66;
+  const double t = (reduce ? diff : lo) / (reduce ? sum : hi);
+  const double z = t * t;
+  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) *
+                        z - 1.228866684490136173410e2) * z - 6.485021904942025371773e1;
+  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z +
+                     4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  const double a0 = t + t * (z * p / q);
+  const double a1 = a0 + (reduce ? pi_4 + 0.5 * morebits : 0.0);
+  const double a1s = (pi_2 - a1) + morebits;  // atan(y/|x|) = pi/2 - atan(|x|/y)
+  const double a2 = swap ? a1s : a1;
+  const double a2n = (pi - a2) + 2.0 * morebits;
+  const double a = x < 0.0 ? a2n : a2;
+  return a;
+}
+
+struct FaceResult {
+  dvec3 normal{0.0};        // unit, or zero when degenerate
+  double w[3] = {0, 0, 0};  // weights at corners 0, 1, 2 (0 when degenerate)
+  bool degenerate = true;
+};
+
+// The per-face arithmetic on edges e1 = p1 - p0, e2 = p2 - p0 in the direct range: straight-line code with selects
+// only, inlined into the vectorised block loop (face_block) and into the scalar paths, so every path gives the same
+// bits. Returns false when the face is degenerate (normal and weights then 0).
+template <NormalWeighting W>
+inline bool face_core(double e1x, double e1y, double e1z, double e2x, double e2y, double e2z, double& nx, double& ny,
+                      double& nz, double& w0, double& w1, double& w2) {
+  const double cx = e1y * e2z - e1z * e2y, cy = e1z * e2x - e1x * e2z, cz = e1x * e2y - e1y * e2x;
+  const double cc = cx * cx + cy * cy + cz * cz;
+  const double a2 = e1x * e1x + e1y * e1y + e1z * e1z, b2 = e2x * e2x + e2y * e2y + e2z * e2z;
+  const bool ok = (cc > degenerate_ratio_sq * a2 * b2) & (cc <= 1.7976931348623157e308);  // NaN and inf fail
+  const double okd = ok ? 1.0 : 0.0;
+  const double len = std::sqrt(cc * okd + (1.0 - okd));  // cc, or 1 for a degenerate face (cc is finite here)
+  const double inv = 1.0 / len;
+  // Masks by multiplication, not selects: GCC sinks a selected operand's computation into a branch, and a
+  // conditional division "could trap" (-ftrapping-math), which stops the vectoriser. A degenerate face's normal is
+  // then +-0 (compares equal to zero everywhere).
+  nx = cx * inv * okd;
+  ny = cy * inv * okd;
+  nz = cz * inv * okd;
+  double v0 = 1.0, v1 = 1.0, v2 = 1.0;
+  if constexpr (W == NormalWeighting::area) {
+    v0 = v1 = v2 = len;
+  } else if constexpr (W == NormalWeighting::angle) {
+    // |e1 x e2| is the same 2 * area at every corner; only the dot products differ. e3 = p2 - p1 = e2 - e1.
+    const double e3x = e2x - e1x, e3y = e2y - e1y, e3z = e2z - e1z;
+    v0 = corner_angle(len, e1x * e2x + e1y * e2y + e1z * e2z);
+    v1 = corner_angle(len, -(e1x * e3x + e1y * e3y + e1z * e3z));
+    v2 = corner_angle(len, e2x * e3x + e2y * e3y + e2z * e3z);
+  } else if constexpr (W == NormalWeighting::max) {
+    // |e1 x e2| / (|a|² |b|²) with the corner's two edges (Max 1999), one division for all three corners.
+    const double e3x = e2x - e1x, e3y = e2y - e1y, e3z = e2z - e1z;
+    const double c2 = e3x * e3x + e3y * e3y + e3z * e3z;
+    const double prod = a2 * b2 * c2;
+    const double r = len / (prod + (1.0 - okd));  // a degenerate face's prod may be 0
+    v0 = r * c2;
+    v1 = r * b2;
+    v2 = r * a2;
+  }
+  // A weight that overflows (Max at a needle with an edge near underflow) drops the face out: 0, never inf or NaN.
+  constexpr double big = 1.7976931348623157e308;
+  w0 = (v0 <= big ? v0 : 0.0) * okd;
+  w1 = (v1 <= big ? v1 : 0.0) * okd;
+  w2 = (v2 <= big ? v2 : 0.0) * okd;
+  return ok;
+}
+
+// The kernel for one face, any coordinates: the direct range through face_core; outside it the edges are scaled by
+// an exact power of two 2^-k (so normals and angles are those of the scaled face, bit for bit), area weights
+// multiplied by 2^(2k) and Max weights divided by it; weights that over- or underflow become 0 (the face drops out,
+// never a NaN), and non-finite coordinates make the face degenerate.
+template <NormalWeighting W>
+inline FaceResult face_kernel(const dvec3& p0, const dvec3& p1, const dvec3& p2) {
+  FaceResult r;
+  dvec3 e1 = p1 - p0, e2 = p2 - p0;
+  const double m = std::max({std::fabs(e1.x), std::fabs(e1.y), std::fabs(e1.z), std::fabs(e2.x), std::fabs(e2.y),
+                             std::fabs(e2.z)});
+  double scale2 = 1.0;
+  if (!(m >= kernel_small && m <= kernel_large)) {
+    if (!(m > 0.0) || !std::isfinite(m)) return r;
+    int k = 0;
+    std::frexp(m, &k);  // m = f * 2^k, f in [0.5, 1)
+    e1 = dvec3(std::ldexp(e1.x, -k), std::ldexp(e1.y, -k), std::ldexp(e1.z, -k));
+    e2 = dvec3(std::ldexp(e2.x, -k), std::ldexp(e2.y, -k), std::ldexp(e2.z, -k));
+    scale2 = std::ldexp(1.0, 2 * k);
+  }
+  r.degenerate = !face_core<W>(e1.x, e1.y, e1.z, e2.x, e2.y, e2.z, r.normal.x, r.normal.y, r.normal.z, r.w[0],
+                               r.w[1], r.w[2]);
+  if (scale2 != 1.0) {
+    for (double& w : r.w) {
+      if constexpr (W == NormalWeighting::area) w *= scale2;
+      if constexpr (W == NormalWeighting::max) w /= scale2;
+      if (!std::isfinite(w)) w = 0.0;
+    }
+  }
+  return r;
+}
+
+inline FaceResult face_kernel(NormalWeighting w, const dvec3& p0, const dvec3& p1, const dvec3& p2) {
+  switch (w) {
+    case NormalWeighting::uniform: return face_kernel<NormalWeighting::uniform>(p0, p1, p2);
+    case NormalWeighting::area: return face_kernel<NormalWeighting::area>(p0, p1, p2);
+    case NormalWeighting::angle: return face_kernel<NormalWeighting::angle>(p0, p1, p2);
+    case NormalWeighting::max: return face_kernel<NormalWeighting::max>(p0, p1, p2);
+    case NormalWeighting::file: break;
+  }
+  return FaceResult{};
+}
+
+// Faces [first, first + count) (count <= face_block_size) of a triangle list, as structure-of-arrays: normal,
+// weights, degenerate flag. Gathers the coordinates, runs face_core over the block in a loop the compiler
+// vectorises (AVX2 where the CPU has it, no FMA: the same bits as the scalar kernel), then redoes faces outside the
+// direct range with face_kernel. Defined in normals/face_block.cpp.
+inline constexpr std::size_t face_block_size = 256;
+struct FaceBlock {
+  alignas(64) double nx[face_block_size], ny[face_block_size], nz[face_block_size];
+  alignas(64) double w0[face_block_size], w1[face_block_size], w2[face_block_size];
+  alignas(64) double degenerate[face_block_size];  // 1 or 0 (a double keeps the loop in one lane width)
+};
+void face_block(NormalWeighting w, const dvec3* positions, const std::array<std::uint32_t, 3>* triangles,
+                const std::uint32_t* face_ids, std::size_t first, std::size_t count, FaceBlock& out);
+
+// normalize() that never makes NaN: zero (or non-finite) gives exactly zero; tiny or huge sums are scaled by an
+// exact power of two first so the squared length cannot under- or overflow. (0, 0, w) gives exactly (0, 0, 1).
+inline dvec3 unit_or_zero(const dvec3& v) {
+  const double m = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+  if (!(m > 0.0) || !std::isfinite(m)) return dvec3(0.0);
+  if (m >= 0x1p-500 && m <= 0x1p500) [[likely]]
+    return v / std::sqrt(glm::dot(v, v));
+  int k = 0;
+  std::frexp(m, &k);
+  const dvec3 s(std::ldexp(v.x, -k), std::ldexp(v.y, -k), std::ldexp(v.z, -k));
+  return s / std::sqrt(glm::dot(s, s));
+}
+
+}  // namespace phongcl::normals_detail

@@ -1,0 +1,274 @@
+// Tests of the comparison tool's normals (issue 3, docs/NORMALS.md): the fast path against the render path's
+// compute_vertex_normals (same bits), thread-count determinism, closed forms (cube corner, icosahedron, sphere), the
+// degenerate-face rules and fallback, crease splitting with the robust variant, and the OpenMesh peer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "mesh/mesh_io.h"
+#include "mesh/vertex_normals.h"
+#include "normals/face_kernel.h"
+#include "normals/fast_normals.h"
+#include "normals/metrics.h"
+#include "normals/openmesh_peer.h"
+#include "normals/surfaces.h"
+
+namespace phongcl {
+namespace {
+
+using glm::dvec3;
+constexpr NormalWeighting schemes[] = {NormalWeighting::uniform, NormalWeighting::area, NormalWeighting::angle,
+                                       NormalWeighting::max};
+
+std::vector<dvec3> fast(const TriMesh& m, NormalWeighting w, int threads = 1) {
+  std::vector<dvec3> n;
+  fast_vertex_normals(m, w, build_vertex_normal_index(m, threads), n);
+  return n;
+}
+
+bool same_bits(const std::vector<dvec3>& a, const std::vector<dvec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(dvec3)) == 0;
+}
+
+TEST(NormalsFast, CornerAngleMatchesAtan2) {
+  // The Cephes atan behind the angle weight: within 4 ulps (relative 1e-15) of libm's atan2 over every fold
+  // (y < |x|, y > |x|, near the 0.66 reduction point, obtuse x < 0, near 0 and near pi).
+  for (double y : {1e-300, 1e-12, 0.1, 0.5, 0.65, 0.66, 0.67, 1.0, 3.0, 1e12})
+    for (double x : {-1e12, -3.0, -1.0, -0.66, -1e-9, 0.0, 1e-9, 0.3, 0.66, 1.0, 1.5, 1e8}) {
+      const double ref = std::atan2(y, x), got = normals_detail::corner_angle(y, x);
+      EXPECT_NEAR(got, ref, 1e-15 * std::fabs(ref) + 1e-300) << y << " " << x;
+    }
+}
+
+TEST(NormalsFast, BitIdenticalToRenderPathAndAcrossThreads) {
+  // Crease 180 fans are vertices; the fast path must give the render path's bits (one implementation), and 2 or
+  // 3 threads the bits of 1.
+  SurfaceSpec spec;
+  spec.kind = SurfaceKind::torus;
+  spec.resolution = 24;
+  const SurfaceMesh s = make_surface(spec);
+  for (const NormalWeighting w : schemes) {
+    SCOPED_TRACE(to_string(w));
+    const CornerNormals cn = compute_vertex_normals(s.mesh, w, 180.0);
+    ASSERT_EQ(cn.normals.size(), s.mesh.positions.size());
+    const std::vector<dvec3> one = fast(s.mesh, w, 1);
+    EXPECT_TRUE(same_bits(one, cn.normals));
+    EXPECT_TRUE(same_bits(one, fast(s.mesh, w, 2)));
+    EXPECT_TRUE(same_bits(one, fast(s.mesh, w, 3)));
+    EXPECT_TRUE(same_bits(one, fast(s.mesh, w, 1)));  // and across runs
+  }
+}
+
+TEST(NormalsFast, CubeCornerAndIcosahedronClosedForms) {
+  // Unit cube, faces split along the diagonal through the smallest corner: at vertex 0 = (0,0,0) each of the
+  // three faces x=0, y=0, z=0 has two triangles there (45° + 45°, areas 1 + 1, Max: two 45° corners with legs
+  // 1 and √2, sin 45°/√2 = 1/2 each), so every scheme is symmetric: -(1,1,1)/√3. Vertex 7 = (1,1,1) lies on one
+  // triangle per face: again symmetric. 1e-15: ulps of O(1) sums.
+  TriMesh m;
+  for (int i = 0; i < 8; ++i) m.positions.push_back({i & 1, (i >> 1) & 1, (i >> 2) & 1});
+  m.triangles = {{0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}, {0, 1, 5}, {0, 5, 4},
+                 {2, 6, 7}, {2, 7, 3}, {0, 3, 1}, {0, 2, 3}, {4, 5, 7}, {4, 7, 6}};
+  const dvec3 d = dvec3(1.0) / std::sqrt(3.0);
+  for (const NormalWeighting w : schemes) {
+    const std::vector<dvec3> n = fast(m, w);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(n[0][k], -d[k], 1e-15) << to_string(w);
+      EXPECT_NEAR(n[7][k], d[k], 1e-15) << to_string(w);
+    }
+  }
+  // Regular icosahedron: radial at every vertex for every scheme (5-fold symmetry).
+  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
+  TriMesh ico;
+  for (double s1 : {-1.0, 1.0})
+    for (double s2 : {-1.0, 1.0}) {
+      ico.positions.push_back({0, s1, s2 * phi});
+      ico.positions.push_back({s1, s2 * phi, 0});
+      ico.positions.push_back({s2 * phi, 0, s1});
+    }
+  const auto edge = [&](int i, int j) { return std::fabs(glm::length(ico.positions[i] - ico.positions[j]) - 2) < 1e-9; };
+  for (int i = 0; i < 12; ++i)
+    for (int j = i + 1; j < 12; ++j)
+      for (int k = j + 1; k < 12; ++k)
+        if (edge(i, j) && edge(j, k) && edge(i, k)) {
+          const dvec3 c = glm::cross(ico.positions[j] - ico.positions[i], ico.positions[k] - ico.positions[i]);
+          if (glm::dot(c, ico.positions[i]) > 0)
+            ico.triangles.push_back({std::uint32_t(i), std::uint32_t(j), std::uint32_t(k)});
+          else
+            ico.triangles.push_back({std::uint32_t(i), std::uint32_t(k), std::uint32_t(j)});
+        }
+  ASSERT_EQ(ico.triangles.size(), 20u);
+  for (const NormalWeighting w : schemes) {
+    const std::vector<dvec3> n = fast(ico, w, 2);
+    for (std::size_t v = 0; v < 12; ++v)
+      EXPECT_LT(angular_error_deg(n[v], glm::normalize(ico.positions[v])), 1e-12) << to_string(w);
+  }
+}
+
+TEST(NormalsFast, MaxExactOnIrregularSphereNearAndFar) {
+  // Done-when 1 and 2: every vertex of the irregular sphere lies on it, so Max is exact up to rounding: 1e-6° at
+  // offset 0 (measured ~1e-12), 1e-5° at offset 1e6 (positions rounded to ~1e-10 of cells ~0.1: ~1e-8 rad).
+  // The other schemes' mean error moves by less than 1 % between offset 0 and 1e6.
+  SurfaceSpec spec;
+  spec.kind = SurfaceKind::sphere;
+  spec.resolution = 32;
+  const SurfaceMesh near_s = make_surface(spec);
+  spec.offset = 1e6;
+  const SurfaceMesh far_s = make_surface(spec);
+  for (const NormalWeighting w : schemes) {
+    SCOPED_TRACE(to_string(w));
+    const std::vector<dvec3> a = fast(near_s.mesh, w), b = fast(far_s.mesh, w);
+    double mean_a = 0, mean_b = 0, max_a = 0, max_b = 0;
+    for (std::size_t v = 0; v < a.size(); ++v) {
+      const double ea = angular_error_deg(a[v], near_s.true_normals[v]);
+      const double eb = angular_error_deg(b[v], far_s.true_normals[v]);
+      mean_a += ea / a.size();
+      mean_b += eb / a.size();
+      max_a = std::max(max_a, ea);
+      max_b = std::max(max_b, eb);
+    }
+    if (w == NormalWeighting::max) {
+      EXPECT_LT(max_a, 1e-6);
+      EXPECT_LT(max_b, 1e-5);
+    } else {
+      EXPECT_GT(mean_a, 0.01);  // not vacuous: these schemes are not exact here
+      EXPECT_LT(std::fabs(mean_b - mean_a), 0.01 * mean_a);
+    }
+  }
+}
+
+TEST(NormalsFast, DegenerateRulesAndFallback) {
+  // Zero area (collinear), a zero-length edge and a sub-threshold needle get weight 0; a vertex whose faces are
+  // all degenerate gets, in the robust variant: rule 1 (the needle's own direction), rule 2 (neighbours' normals)
+  // for the collinear fan touching a good face's vertex, or rule 3 (+z) for an isolated collinear triangle. The
+  // render path keeps its zeros.
+  TriMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0},      // 0-2: a good triangle, normal +z
+                 {1.5, 0, 0.5}, {2, 0, 1},              // 3-4: collinear with vertex 1 (zero area)
+                 {5, 0, 0}, {6, 0, 0}, {5.5, 1e-14, 0},  // 5-7: a needle below the threshold, direction +z
+                 {9, 9, 9}, {9, 9, 9}, {9, 9, 9},       // 8-10: all coincident
+                 {7, 7, 7}};                            // 11: isolated
+  m.triangles = {{0, 1, 2}, {1, 3, 4}, {5, 6, 7}, {8, 9, 10}};
+  for (const NormalWeighting w : schemes) {
+    SCOPED_TRACE(to_string(w));
+    const VertexNormalIndex index = build_vertex_normal_index(m, 1);
+    EXPECT_EQ(index.isolated, 1u);
+    std::vector<dvec3> n;
+    fast_vertex_normals(m, w, index, n);
+    EXPECT_EQ(n[0], dvec3(0, 0, 1));
+    EXPECT_EQ(n[1], dvec3(0, 0, 1));  // the collinear face adds nothing
+    for (const std::uint32_t v : {3u, 4u, 5u, 6u, 7u, 8u, 9u, 10u, 11u}) EXPECT_EQ(n[v], dvec3(0.0)) << v;
+    const FallbackCounts c = apply_vertex_fallbacks(m, index, n);
+    EXPECT_EQ(c.zero_fans, 8u);         // 3, 4, 5, 6, 7, 8, 9, 10 (not the isolated 11)
+    EXPECT_EQ(c.face_directions, 3u);   // the needle's 5, 6, 7
+    EXPECT_EQ(c.neighbours, 2u);        // 3 and 4 see vertex 1's +z
+    EXPECT_EQ(c.constant, 3u);          // 8, 9, 10
+    for (const std::uint32_t v : {3u, 4u, 5u, 6u, 7u, 8u, 9u, 10u}) EXPECT_EQ(n[v], dvec3(0, 0, 1)) << v;
+    EXPECT_EQ(n[11], dvec3(0.0));       // isolated vertices get no normal
+    // The robust crease variant on the same mesh: the same repairs, per fan.
+    FallbackCounts cc;
+    const CornerNormals rn = compute_vertex_normals_robust(m, w, 30.0, &cc);
+    EXPECT_EQ(cc.zero_fans, 9u);  // below 180 vertex 1's collinear corner is a fan of its own (no shared edge)
+    for (const auto& f : rn.normals) EXPECT_NEAR(glm::length(f), 1.0, 1e-15);
+  }
+}
+
+TEST(NormalsFast, CgalMeshesRobustNoNaNOrZero) {
+  // Done-when 2: degtri_sliding.off and every CGAL mesh with a face, every scheme, crease 180 (fast path) and 40
+  // (robust crease variant): every normal of a non-isolated vertex is unit (1e-14), none NaN or zero.
+  namespace fs = std::filesystem;
+  std::size_t meshes = 0;
+  for (const auto& entry : fs::directory_iterator(PHONGCL_DATA_DIR "/cgal")) {
+    if (entry.path().extension() != ".off") continue;
+    TriMesh m;
+    try {
+      m = load_mesh(entry.path());
+    } catch (const std::exception&) {
+      continue;  // face-less files are refused by the reader (InputError); they have nothing to normal
+    }
+    ++meshes;
+    SCOPED_TRACE(entry.path().filename().string());
+    const VertexNormalIndex index = build_vertex_normal_index(m, 1);
+    for (const NormalWeighting w : schemes) {
+      std::vector<dvec3> n;
+      fast_vertex_normals(m, w, index, n);
+      apply_vertex_fallbacks(m, index, n);
+      std::size_t bad = 0;
+      for (std::size_t v = 0; v < n.size(); ++v)
+        if (index.valence[v] > 0 && !(std::fabs(glm::length(n[v]) - 1.0) < 1e-14)) ++bad;
+      EXPECT_EQ(bad, 0u) << to_string(w);
+      const CornerNormals cn = compute_vertex_normals_robust(m, w, 40.0);
+      bad = 0;
+      for (const auto& f : cn.normals)
+        if (!(std::fabs(glm::length(f) - 1.0) < 1e-14)) ++bad;
+      EXPECT_EQ(bad, 0u) << to_string(w) << " crease 40";
+    }
+  }
+  EXPECT_GE(meshes, 130u);
+}
+
+TEST(NormalsFast, DegtriSlidingNeedsTheFallbackOnlyWhereDegenerate) {
+  const TriMesh m = load_mesh(PHONGCL_DATA_DIR "/cgal/degtri_sliding.off");
+  for (const NormalWeighting w : schemes) {
+    const VertexNormalIndex index = build_vertex_normal_index(m, 1);
+    std::vector<dvec3> n;
+    fast_vertex_normals(m, w, index, n);
+    apply_vertex_fallbacks(m, index, n);
+    for (std::size_t v = 0; v < n.size(); ++v) {
+      ASSERT_TRUE(std::isfinite(n[v].x) && std::isfinite(n[v].y) && std::isfinite(n[v].z));
+      if (index.valence[v]) {
+        EXPECT_NEAR(glm::length(n[v]), 1.0, 1e-14) << to_string(w) << " vertex " << v;
+      }
+    }
+  }
+}
+
+TEST(NormalsFast, FandiskCreasesKeepSharpEdges) {
+  // Done-when 4: at crease 40 every corner's normal is within 30° of its own face's normal (sharp edges kept), the
+  // edge and split counts are today's (710 creases; a change means the crease rule changed), and at 180 the same
+  // mesh has corners far off their face normal (so the 30° bound is not vacuous).
+  const TriMesh m = load_mesh(PHONGCL_SHARED_DIR "/reference/meshes/fandisk.off");
+  for (const NormalWeighting w : schemes) {
+    SCOPED_TRACE(to_string(w));
+    FallbackCounts fb;
+    const CornerNormals cn = compute_vertex_normals_robust(m, w, 40.0, &fb);
+    EXPECT_EQ(cn.crease_edges, 710u);
+    EXPECT_EQ(cn.vertices_split, 698u);
+    EXPECT_EQ(fb.zero_fans, 0u);
+    double worst40 = 0.0, worst180 = 0.0;
+    const CornerNormals smooth = compute_vertex_normals(m, w, 180.0);
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+      const auto& tri = m.triangles[t];
+      const dvec3 ng = glm::normalize(
+          glm::cross(m.positions[tri[1]] - m.positions[tri[0]], m.positions[tri[2]] - m.positions[tri[0]]));
+      for (int k = 0; k < 3; ++k) {
+        worst40 = std::max(worst40, angular_error_deg(cn.normals[cn.corners[t][k]], ng));
+        worst180 = std::max(worst180, angular_error_deg(smooth.normals[smooth.corners[t][k]], ng));
+      }
+    }
+    EXPECT_LT(worst40, 30.0);
+    EXPECT_GT(worst180, 40.0);
+  }
+}
+
+TEST(NormalsFast, OpenMeshPeerIsTheUniformMean) {
+  // OpenMesh's update_vertex_normals() is the unweighted mean of unit face normals: our uniform scheme up to the
+  // summation order (1e-12°), and our weightings written on its halfedge structure agree with the fast path.
+  SurfaceSpec spec;
+  spec.kind = SurfaceKind::ellipsoid;
+  spec.resolution = 16;
+  const SurfaceMesh s = make_surface(spec);
+  const PeerRun peer = openmesh_vertex_normals(s.mesh, 2);
+  EXPECT_EQ(peer.faces_rejected, 0u);
+  EXPECT_TRUE(peer.bit_identical);
+  const std::vector<dvec3> uni = fast(s.mesh, NormalWeighting::uniform);
+  for (std::size_t v = 0; v < uni.size(); ++v) EXPECT_LT(angular_error_deg(peer.normals[v], uni[v]), 1e-12);
+  for (const NormalWeighting w : schemes) {
+    const std::vector<dvec3> he = openmesh_weighted_normals(s.mesh, w), ours = fast(s.mesh, w);
+    for (std::size_t v = 0; v < ours.size(); ++v) EXPECT_LT(angular_error_deg(he[v], ours[v]), 1e-12) << to_string(w);
+  }
+}
+
+}  // namespace
+}  // namespace phongcl
