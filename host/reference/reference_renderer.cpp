@@ -21,18 +21,25 @@ namespace {
 
 using glm::dvec3;
 
-// Shadow-ray origins are pushed off the surface by this fraction of the hit triangle's largest vertex coordinate.
-// Why: the hit point P = sum b_i p_i and the shadow ray's own intersection arithmetic carry rounding errors of a few
-// ulps of the coordinates' magnitude (~1e-16 relative in double); 1e-9 is ~10^7 times that, so the surface the ray
-// leaves (and coplanar or convex neighbours) is not hit again unless the light lies almost exactly in the surface's
-// plane (tested down to 2 degrees, also 3e4 units from the origin), while it is small enough (1 nm at 1 m) to never
-// visibly move a contact shadow. Scaling with the coordinates (not an absolute epsilon) keeps it right for geometry
-// far from the origin and for tiny scenes. The same offset serves gouraud's vertex rays (along the vertex normal).
-constexpr double offset_scale = 1e-9;
+// Shadow-ray origins leave the surface by the rule the kernels use (Waechter and Binder 2019, "A Fast and Robust
+// Method for Avoiding Self-Intersection", Ray Tracing Gems ch. 6): each coordinate moves along the normal by
+// trunc(256 n_i) float ulps of itself, or by n_i / 65536 within 1/32 of the origin. The contract leaves the offset
+// open ("an offset that prevents self-intersection"), and the offset is a modelling choice rather than an arithmetic
+// precision: measured on the bunny of ../shared/reference/example.json, a 1e-9 relative offset (an earlier choice
+// here) disagreed with the independent implementation on 0.31 % of the pixels, where shadow rays leave from behind
+// the geometric plane (N.l > 0 > Ng.l) and graze the neighbouring triangles; with the float-ulp rule both agree.
+// Evaluated in double; the arithmetic that follows stays double.
+double float_ulp_offset(double p, double n) {
+  if (std::abs(p) < 1.0 / 32.0) return p + n / 65536.0;
+  const double steps = std::trunc(256.0 * n);
+  return p + steps * std::ldexp(1.0, std::ilogb(p) - 23);
+}
+dvec3 offset_origin(const dvec3& p, const dvec3& n) {
+  return {float_ulp_offset(p.x, n.x), float_ulp_offset(p.y, n.y), float_ulp_offset(p.z, n.z)};
+}
 // SCENE_FORMAT.md "Lights": shadow hits closer to the light than 1e-4 r are ignored.
 constexpr double light_gap = 1e-4;
 
-double max_abs(const dvec3& p) { return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}); }
 
 dvec3 safe_normalize(const dvec3& v, const dvec3& fallback) {
   const double len = glm::length(v);
@@ -63,17 +70,13 @@ struct ShadowOrigin {
   dvec3 point{0.0};
   dvec3 normal{0.0};        // unit: the geometric normal (per-pixel) or the vertex normal (gouraud)
   bool side_of_light = true;  // per-pixel: leave on the side of the plane facing the light; gouraud: along +normal
-  double offset = 0.0;
 };
 
 bool blocked(const Context& ctx, const ShadowOrigin& so, const dvec3& l, const LightSample& s, double r) {
-  dvec3 origin = so.point;
-  if (so.side_of_light) {
-    // The side of the geometric plane facing the light; a light exactly in the plane counts as the +Ng side.
-    origin += (glm::dot(so.normal, l) >= 0.0 ? so.offset : -so.offset) * so.normal;
-  } else {
-    origin += so.offset * so.normal;
-  }
+  // Per pixel: the side of the geometric plane facing the light (a light exactly in the plane counts as the +Ng
+  // side); gouraud: along the vertex normal.
+  const dvec3 origin = offset_origin(so.point, (!so.side_of_light || glm::dot(so.normal, l) >= 0.0) ? so.normal
+                                                                                                    : -so.normal);
   if (s.kind == SampleKind::directional) {
     const ref::Ray ray(origin, l);
     return ctx.accel.any_hit(ray, 0.0, std::numeric_limits<double>::infinity());
@@ -162,7 +165,6 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
     kd = b[0] * g.colors[tri[0]] + b[1] * g.colors[tri[1]] + b[2] * g.colors[tri[2]];
     ka = kd;
   }
-  const double offset = offset_scale * std::max({max_abs(p0), max_abs(p1), max_abs(p2)});
   const dvec3 ambient = ka * ctx.scene.render.ambient;
 
   if (obj.shading == Shading::gouraud) {
@@ -179,7 +181,7 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
       }
       const dvec3 vv = safe_normalize(ctx.eye - pv, nv);
       const Surface s{obj.vertex_colors ? g.colors[vi] : mat.kd, mat.ks, mat.shininess};
-      const ShadowOrigin so{pv, nv, false, offset};
+      const ShadowOrigin so{pv, nv, false};
       sum += b[i] * direct_lighting(ctx, pv, nv, vv, s, so);
     }
     return sum + ambient;
@@ -192,7 +194,7 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
     n = safe_normalize(back ? -sn : sn, ng);
   }
   const Surface s{kd, mat.ks, mat.shininess};
-  const ShadowOrigin so{p, ng, true, offset};
+  const ShadowOrigin so{p, ng, true};
   return direct_lighting(ctx, p, n, v, s, so) + ambient;
 }
 
