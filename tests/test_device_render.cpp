@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "device_support.h"
+#include "reference/analytic_irradiance.h"
 #include "scene/scene_reader.h"
 
 namespace phongcl {
@@ -165,6 +166,58 @@ TEST(DeviceDeterminism, SameBitsAcrossRunsAndLocalSizes) {
   EXPECT_EQ(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * 4), 0) << "two runs differ";
   EXPECT_EQ(std::memcmp(a.rgb.data(), c.rgb.data(), a.rgb.size() * 4), 0) << "8x8 and 16x16 differ";
   EXPECT_EQ(std::memcmp(a.rgb.data(), d.rgb.data(), a.rgb.size() * 4), 0) << "8x8 and 4x2 differ";
+}
+
+}  // namespace phongcl
+
+namespace phongcl {
+
+// The irradiance under a rect, a disk and a triangle light, through the whole pipeline (scene reader, light
+// expansion, kernels), against Lambert's closed form (host/reference/analytic_irradiance.h): a white diffuse floor
+// has pixel value L * E. With k x k grid samples the error must fall as k grows.
+TEST(DeviceClosedForm, AreaLightIrradianceConvergesToClosedForm) {
+  const char* lights[3] = {
+      R"({"type": "area", "shape": "rect", "corner": [-0.4, 1.5, -0.3], "u": [0.9, 0, 0], "v": [0, 0, 0.7],
+          "radiance": [3, 2, 1], "samples": N, "sampling": "grid"})",
+      R"({"type": "area", "shape": "triangle", "p0": [-0.5, 1.5, 0.4], "p1": [0.6, 1.5, -0.4], "p2": [0.3, 1.5, 0.6],
+          "radiance": [3, 2, 1], "samples": N, "sampling": "grid"})",
+      R"({"type": "area", "shape": "disk", "center": [0.1, 1.5, 0.2], "normal": [0, -1, 0], "radius": 0.5,
+          "radiance": [3, 2, 1], "samples": N, "sampling": "grid"})"};
+  // Final (k = 32) relative errors the midpoint rule reaches here, with 2x headroom for float32: the rect's
+  // integrand is smooth (error ~1/k^2), the triangle's and disk's maps have kinks.
+  const double final_tolerance[3] = {2e-4, 2e-3, 5e-4};
+  const glm::dvec3 L(3, 2, 1), up(0, 1, 0);
+  for (int shape = 0; shape < 3; ++shape) {
+    double first = 0, last = 0;
+    for (int k : {1, 2, 4, 8, 16, 32}) {
+      std::string light = lights[shape];
+      light.replace(light.find("N"), 1, std::to_string(k * k));
+      const std::string json = R"({"format": "phongcl-scene/1",
+        "camera": {"eye": [0, 4, 3], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 40, "width": 9, "height": 9},
+        "materials": {"white": {"kd": [1, 1, 1]}},
+        "objects": [{"shape": "quad", "corner": [-4, 0, -4], "u": [0, 0, 8], "v": [8, 0, 0], "material": "white",
+                     "shading": "flat"}],
+        "lights": [)" + light + "]}";
+      PreparedScene s = from_json(json);
+      ASSERT_EQ(s.lights.samples.size(), static_cast<std::size_t>(k * k));
+      const Image img = test::render_device(s);
+      double err = 0;
+      for (int y = 0; y < 9; ++y)
+        for (int x = 0; x < 9; ++x) {
+          const glm::dvec3 q = plane_hit(s.scene.camera, x, y);
+          const double e =
+              shape == 0   ? ref::rect_irradiance({-0.4, 1.5, -0.3}, {0.9, 0, 0}, {0, 0, 0.7}, q, up)
+              : shape == 1 ? ref::triangle_irradiance({-0.5, 1.5, 0.4}, {0.6, 1.5, -0.4}, {0.3, 1.5, 0.6}, q, up)
+                           : ref::disk_irradiance({0.1, 1.5, 0.2}, {0, -1, 0}, 0.5, q, up);
+          for (int c = 0; c < 3; ++c) err = std::max(err, std::fabs(img.pixel(x, y)[c] - L[c] * e) / (L[c] * e));
+        }
+      if (k == 1) first = err;
+      last = err;
+      std::printf("shape %d, k = %2d: max relative error %.3g\n", shape, k, err);
+    }
+    EXPECT_LT(last, first / 20) << "shape " << shape;
+    EXPECT_LT(last, final_tolerance[shape]) << "shape " << shape;
+  }
 }
 
 }  // namespace phongcl
