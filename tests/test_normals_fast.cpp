@@ -9,6 +9,7 @@
 
 #include "mesh/mesh_io.h"
 #include "mesh/vertex_normals.h"
+#include "scene/shapes.h"
 #include "normals/face_kernel.h"
 #include "normals/fast_normals.h"
 #include "normals/metrics.h"
@@ -79,25 +80,7 @@ TEST(NormalsFast, CubeCornerAndIcosahedronClosedForms) {
     }
   }
   // Regular icosahedron: radial at every vertex for every scheme (5-fold symmetry).
-  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  TriMesh ico;
-  for (double s1 : {-1.0, 1.0})
-    for (double s2 : {-1.0, 1.0}) {
-      ico.positions.push_back({0, s1, s2 * phi});
-      ico.positions.push_back({s1, s2 * phi, 0});
-      ico.positions.push_back({s2 * phi, 0, s1});
-    }
-  const auto edge = [&](int i, int j) { return std::fabs(glm::length(ico.positions[i] - ico.positions[j]) - 2) < 1e-9; };
-  for (int i = 0; i < 12; ++i)
-    for (int j = i + 1; j < 12; ++j)
-      for (int k = j + 1; k < 12; ++k)
-        if (edge(i, j) && edge(j, k) && edge(i, k)) {
-          const dvec3 c = glm::cross(ico.positions[j] - ico.positions[i], ico.positions[k] - ico.positions[i]);
-          if (glm::dot(c, ico.positions[i]) > 0)
-            ico.triangles.push_back({std::uint32_t(i), std::uint32_t(j), std::uint32_t(k)});
-          else
-            ico.triangles.push_back({std::uint32_t(i), std::uint32_t(k), std::uint32_t(j)});
-        }
+  const TriMesh ico = make_icosphere({0, 0, 0}, 1.0, 0);  // the 12 vertices (0, +-1, +-phi) ... normalised
   ASSERT_EQ(ico.triangles.size(), 20u);
   for (const NormalWeighting w : schemes) {
     const std::vector<dvec3> n = fast(ico, w, 2);

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "mesh/mesh_io.h"
 #include "mesh/vertex_normals.h"
+#include "scene/shapes.h"
 
 namespace phongcl {
 namespace {
@@ -77,25 +78,7 @@ TEST(VertexNormals, BoxCornerClosedForms) {
 // The regular icosahedron: 12 vertices (0, ±1, ±φ) and cyclic permutations; faces are the vertex triples with all
 // three edges of length 2, oriented outward.
 TriMesh icosahedron() {
-  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  TriMesh m;
-  for (double s1 : {-1.0, 1.0})
-    for (double s2 : {-1.0, 1.0}) {
-      m.positions.push_back({0, s1, s2 * phi});
-      m.positions.push_back({s1, s2 * phi, 0});
-      m.positions.push_back({s2 * phi, 0, s1});
-    }
-  const auto edge = [&](int i, int j) { return std::fabs(glm::length(m.positions[i] - m.positions[j]) - 2) < 1e-9; };
-  for (int i = 0; i < 12; ++i)
-    for (int j = i + 1; j < 12; ++j)
-      for (int k = j + 1; k < 12; ++k)
-        if (edge(i, j) && edge(j, k) && edge(i, k)) {
-          const dvec3 n = glm::cross(m.positions[j] - m.positions[i], m.positions[k] - m.positions[i]);
-          if (glm::dot(n, m.positions[i]) > 0)
-            m.triangles.push_back({std::uint32_t(i), std::uint32_t(j), std::uint32_t(k)});
-          else
-            m.triangles.push_back({std::uint32_t(i), std::uint32_t(k), std::uint32_t(j)});
-        }
+  TriMesh m = make_icosphere({0, 0, 0}, 1.0, 0);  // the regular icosahedron of SCENE_FORMAT.md
   return m;
 }
 

@@ -343,28 +343,35 @@ TraceResult read_trace(cl::CommandQueue& q, const cl::Buffer& closest, const cl:
 }
 }  // namespace
 
+namespace {
+// Binds the ray buffers from argument `first` on (origins, dirs, count, closest, any), launches and reads back.
+TraceResult launch_trace(const cl::Context& ctx, cl::CommandQueue& q, cl::Kernel& k, int first,
+                         const std::vector<glm::vec4>& orig, const std::vector<glm::vec4>& dirs) {
+  const std::size_t n = orig.size();
+  cl::Buffer o = make_buffer(ctx, orig);
+  cl::Buffer d = make_buffer(ctx, dirs);
+  cl::Buffer closest(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * std::max<std::size_t>(n, 1));
+  cl::Buffer any(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * std::max<std::size_t>(n, 1));
+  k.setArg(first, o);
+  k.setArg(first + 1, d);
+  k.setArg(first + 2, static_cast<cl_uint>(n));
+  k.setArg(first + 3, closest);
+  k.setArg(first + 4, any);
+  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, 64)), cl::NDRange(64));
+  return read_trace(q, closest, any, n);
+}
+}  // namespace
+
 TraceResult ClRenderer::trace_rays(const std::vector<PclBvhNode>& nodes_h, const std::vector<glm::vec4>& tv,
                                    const std::vector<glm::vec4>& orig, const std::vector<glm::vec4>& dirs) {
   return cl_guard([&] {
     prepare(KernelFeatures{});
-    const cl::Context& ctx = impl_->context;
-    const std::size_t n = orig.size();
-    cl::Buffer nodes = make_buffer(ctx, nodes_h);
-    cl::Buffer tri_verts = make_buffer(ctx, tv);
-    cl::Buffer o = make_buffer(ctx, orig);
-    cl::Buffer d = make_buffer(ctx, dirs);
-    cl::Buffer closest(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * std::max<std::size_t>(n, 1));
-    cl::Buffer any(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * std::max<std::size_t>(n, 1));
+    cl::Buffer nodes = make_buffer(impl_->context, nodes_h);
+    cl::Buffer tri_verts = make_buffer(impl_->context, tv);
     cl::Kernel k(*impl_->current, "trace_rays");
     k.setArg(0, nodes);
     k.setArg(1, tri_verts);
-    k.setArg(2, o);
-    k.setArg(3, d);
-    k.setArg(4, static_cast<cl_uint>(n));
-    k.setArg(5, closest);
-    k.setArg(6, any);
-    impl_->queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, 64)), cl::NDRange(64));
-    return read_trace(impl_->queue, closest, any, n);
+    return launch_trace(impl_->context, impl_->queue, k, 2, orig, dirs);
   });
 }
 
@@ -372,23 +379,11 @@ TraceResult ClRenderer::trace_rays_brute(const std::vector<glm::vec4>& tv, const
                                          const std::vector<glm::vec4>& dirs) {
   return cl_guard([&] {
     prepare(KernelFeatures{});
-    const cl::Context& ctx = impl_->context;
-    const std::size_t n = orig.size();
-    cl::Buffer tri_verts = make_buffer(ctx, tv);
-    cl::Buffer o = make_buffer(ctx, orig);
-    cl::Buffer d = make_buffer(ctx, dirs);
-    cl::Buffer closest(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * std::max<std::size_t>(n, 1));
-    cl::Buffer any(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * std::max<std::size_t>(n, 1));
+    cl::Buffer tri_verts = make_buffer(impl_->context, tv);
     cl::Kernel k(*impl_->current, "trace_rays_brute");
     k.setArg(0, tri_verts);
     k.setArg(1, static_cast<cl_uint>(tv.size() / 3));
-    k.setArg(2, o);
-    k.setArg(3, d);
-    k.setArg(4, static_cast<cl_uint>(n));
-    k.setArg(5, closest);
-    k.setArg(6, any);
-    impl_->queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, 64)), cl::NDRange(64));
-    return read_trace(impl_->queue, closest, any, n);
+    return launch_trace(impl_->context, impl_->queue, k, 2, orig, dirs);
   });
 }
 
