@@ -164,6 +164,21 @@ TEST_F(Cli, UsageErrors) {
   expect_no_output();
 }
 
+TEST_F(Cli, NoMatchingDeviceIsExitCode5) {
+  const auto g = write("ok.json", scene(sphere));
+  const CliRun r = run(render_args(g) + " --device no-such-device-anywhere");
+  EXPECT_EQ(r.code, 5) << r.output;
+  EXPECT_NE(r.output.find("no OpenCL device matches"), std::string::npos) << r.output;
+  expect_no_output();
+}
+
+TEST_F(Cli, DevicesListsPocl) {
+  const CliRun r = run("devices");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("platform 0:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("device 0:"), std::string::npos) << r.output;
+}
+
 TEST_F(Cli, UnknownOutputFormatLeavesNothing) {
   const auto g = write("ok.json", scene(sphere));
   const CliRun r = run("render " + g.string() + " -o " + (dir_ / "out.unknownext").string());

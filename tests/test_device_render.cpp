@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "device_support.h"
+#include "image/image_compare.h"
 #include "reference/analytic_irradiance.h"
 #include "scene/scene_reader.h"
 
@@ -217,6 +218,26 @@ TEST(DeviceClosedForm, AreaLightIrradianceConvergesToClosedForm) {
     }
     EXPECT_LT(last, first / 20) << "shape " << shape;
     EXPECT_LT(last, final_tolerance[shape]) << "shape " << shape;
+  }
+}
+
+}  // namespace phongcl
+
+namespace phongcl {
+
+// The packet light loop (16 samples per float16 packet, the production variant) and the scalar loop (one sample at
+// a time, the other kernel variant `phongcl bench` times) agree: they differ only in summation order and in the
+// triangle test used for shadow rays (edge functions vs the watertight shear test), so only rays through an
+// occluder's exact edge may decide differently.
+TEST(DeviceVariants, PacketAndScalarLightLoopsAgree) {
+  for (const char* name : {"area_lights.json", "mesh_and_volume_lights.json", "spot_stage.json"}) {
+    PreparedScene s = test::load_scene(test::data_dir() / "scenes" / name, 96, 72);
+    const Image packets = test::render_device(s);
+    s.packed.features.packets = false;
+    const Image scalar = test::render_device(s);
+    const ToleranceResult r = count_within(packets, scalar, 1e-5, 1e-5);
+    std::printf("%s: %.4f%% of pixels within 1e-5 + 1e-5|ref|\n", name, 100.0 * r.fraction_within());
+    EXPECT_GE(r.fraction_within(), 0.999) << name;
   }
 }
 
