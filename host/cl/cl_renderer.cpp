@@ -182,8 +182,9 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     cl::Buffer positions = make_buffer(ctx, s.positions);
     cl::Buffer normals = make_buffer(ctx, s.normals);
     cl::Buffer colors = make_buffer(ctx, s.colors);
-    cl::Buffer lights = make_buffer(ctx, s.lights);
-    cl::Buffer light_soa = make_buffer(ctx, s.light_soa);
+    // Only the light layout the kernel variant reads is uploaded (the other gets a one-element placeholder).
+    cl::Buffer lights = make_buffer(ctx, s.features.packets ? std::vector<PclLight>{} : s.lights);
+    cl::Buffer light_soa = make_buffer(ctx, s.features.packets ? s.light_soa : std::vector<float>{});
     cl::Buffer hits(ctx, CL_MEM_READ_WRITE, sizeof(PclHit) * npix);
     cl::Buffer image(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * npix);
     cl::Buffer pixel_rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * npix);
