@@ -4,6 +4,8 @@
 // so that the geometric normal is negated along with the vertex normals.
 #include "mesh/scene_geometry.h"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -39,6 +41,7 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
 
     TriMesh mesh;
     CornerNormals cn;
+    const auto load_start = std::chrono::steady_clock::now();
     if (obj.kind == ShapeKind::mesh) {
       try {
         mesh = load_mesh(obj.mesh);
@@ -55,6 +58,8 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
       mesh = make_shape(obj);
       if (obj.normals == NormalWeighting::file) cn = exact_shape_normals(obj, mesh);
     }
+    // --stats "load": reading or making the mesh (file normals included); the rest counts as "normals".
+    g.seconds_load += std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     if (obj.normals != NormalWeighting::file) cn = compute_vertex_normals(mesh, obj.normals, obj.crease_angle);
     PHONGCL_CHECK(cn.corners.size() == mesh.triangles.size(), "one corner triple per triangle");
     PHONGCL_CHECK(cn.fan_vertex.size() == cn.normals.size(), "one vertex per fan");
