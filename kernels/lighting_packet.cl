@@ -31,13 +31,17 @@ inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global 
   for (uint c = 0; c < chunks; ++c) {
     __global const float* chunk = light_soa + c * (PCL_LF_COUNT * PCL_PACKET);
     float16 kind = LF(PCL_LF_KIND);
-    int16 directional = kind == (float16)((float)PCL_LIGHT_DIRECTIONAL);
     float16 dx = LF(PCL_LF_PX) - P.x, dy = LF(PCL_LF_PY) - P.y, dz = LF(PCL_LF_PZ) - P.z;
     float16 r2 = dx * dx + dy * dy + dz * dz;
     float16 r = sqrt(r2);
     float16 ax = LF(PCL_LF_AX), ay = LF(PCL_LF_AY), az = LF(PCL_LF_AZ);
+#if PHONGCL_HAS_DIRECTIONAL
+    int16 directional = kind == (float16)((float)PCL_LIGHT_DIRECTIONAL);
     float16 lx = select(dx / r, -ax, directional), ly = select(dy / r, -ay, directional),
             lz = select(dz / r, -az, directional);
+#else
+    float16 lx = dx / r, ly = dy / r, lz = dz / r;
+#endif
     float16 k = N.x * lx + N.y * ly + N.z * lz;
     int16 active = (LF(PCL_LF_VALID) != 0.0f) & (k > 0.0f);
     if (!any(active)) continue;
@@ -64,13 +68,19 @@ inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global 
       pk.oz = select((float16)(origin_back.z), (float16)(origin_front.z), front);
       /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or the
          unit direction to infinity for directional lights. */
-      pk.dx = select(LF(PCL_LF_PX) - pk.ox, lx, directional);
-      pk.dy = select(LF(PCL_LF_PY) - pk.oy, ly, directional);
-      pk.dz = select(LF(PCL_LF_PZ) - pk.oz, lz, directional);
+      pk.dx = LF(PCL_LF_PX) - pk.ox;
+      pk.dy = LF(PCL_LF_PY) - pk.oy;
+      pk.dz = LF(PCL_LF_PZ) - pk.oz;
+      pk.tmax = (float16)(1.0f - 1e-4f);
+#if PHONGCL_HAS_DIRECTIONAL
+      pk.dx = select(pk.dx, lx, directional);
+      pk.dy = select(pk.dy, ly, directional);
+      pk.dz = select(pk.dz, lz, directional);
+      pk.tmax = select(pk.tmax, (float16)(INFINITY), directional);
+#endif
       pk.ix = 1.0f / pk.dx;
       pk.iy = 1.0f / pk.dy;
       pk.iz = 1.0f / pk.dz;
-      pk.tmax = select((float16)(1.0f - 1e-4f), (float16)(INFINITY), directional);
       rays += count_lanes(active);
       active &= ~packet_occluded(nodes, tri_verts, &pk, active);
     }
