@@ -8,6 +8,7 @@
 #include "device_support.h"
 #include "image/image_compare.h"
 #include "reference/analytic_irradiance.h"
+#include "reference/reference_renderer.h"
 #include "scene/scene_reader.h"
 
 namespace phongcl {
@@ -238,6 +239,41 @@ TEST(DeviceVariants, PacketAndScalarLightLoopsAgree) {
     const ToleranceResult r = count_within(packets, scalar, 1e-5, 1e-5);
     std::printf("%s: %.4f%% of pixels within 1e-5 + 1e-5|ref|\n", name, 100.0 * r.fraction_within());
     EXPECT_GE(r.fraction_within(), 0.999) << name;
+  }
+}
+
+}  // namespace phongcl
+
+namespace phongcl {
+
+// Degenerate input end to end: CGAL's degtri_sliding.off (needle and zero-area triangles, where naive angle and
+// uniform weights give NaN) shaded phong and gouraud, plus a fan of needles far from the origin: no pixel is NaN
+// or infinite, and the kernels still agree with the double reference.
+TEST(DeviceRobustness, DegenerateTrianglesRenderFinite) {
+  for (const char* shading : {"phong", "gouraud", "flat"}) {
+    const std::string mesh = (test::data_dir() / "cgal" / "degtri_sliding.off").string();
+    const std::string json = std::string(R"({"format": "phongcl-scene/1",
+      "camera": {"eye": [3.5, 0, 6], "target": [3.5, 0, 0], "up": [0, 1, 0], "fov_y": 60, "width": 64, "height": 48},
+      "materials": {"m": {"kd": [0.7, 0.6, 0.5], "ks": [0.3, 0.3, 0.3], "shininess": 20}},
+      "objects": [{"mesh": ")") + mesh + R"(", "material": "m", "shading": ")" + shading + R"(",
+                   "normals": "angle"},
+                  {"mesh": ")" + mesh + R"(", "material": "m", "shading": ")" + shading + R"(", "normals": "uniform",
+                   "transform": {"scale": 0.5, "translate": [0.5, -1, 1]}}],
+      "lights": [{"type": "point", "position": [3, 2, 4], "intensity": [20, 20, 20]},
+                 {"type": "area", "shape": "disk", "center": [4, -1, 3], "normal": [0, 0, -1], "radius": 1,
+                  "radiance": [2, 2, 2], "samples": 32, "sampling": "sobol", "two_sided": true}]})";
+    PreparedScene s = from_json(json);
+    RenderStats st;
+    const Image img = test::render_device(s, {}, &st);
+    EXPECT_EQ(st.nonfinite_pixels, 0u) << shading;
+    for (float v : img.rgb) ASSERT_TRUE(std::isfinite(v)) << shading;
+    const Image ref = render_reference(s.scene, s.geometry, s.lights);
+    const ToleranceResult r = count_within(img, ref, 1e-4, 1e-4);
+    // Edge-on needles: a float and a double ray may pick different slivers; allow 1 % of pixels.
+    EXPECT_GE(r.fraction_within(), 0.99) << shading;
+    int lit = 0;
+    for (std::size_t i = 0; i < img.rgb.size(); i += 3) lit += img.rgb[i] > 0.0f;
+    EXPECT_GT(lit, 100) << "the strip must be visible: " << shading;
   }
 }
 
