@@ -97,7 +97,9 @@ void expect_equal_to_brute(const std::vector<std::array<glm::vec3, 3>>& tris, bo
   EXPECT_EQ(c.mismatched_t, 0) << name;
   EXPECT_EQ(c.mismatched_any, 0) << name;
   // A ray aimed at a point of a closed surface crosses it at or before that point.
-  if (closed) EXPECT_EQ(c.misses, 0) << name;
+  if (closed) {
+    EXPECT_EQ(c.misses, 0) << name;
+  }
   std::printf("%s: %zu triangles, 10000 rays, %d misses\n", name, tris.size(), c.misses);
 }
 

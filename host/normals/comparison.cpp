@@ -104,19 +104,19 @@ ComparisonResult run_comparison(const ComparisonInput& input, const ComparisonOp
     } else {
       const NormalWeighting w = weighting_of(scheme);
       std::vector<dvec3> first;
+      // The output buffer is reused across runs, as OpenMesh reuses its normal property (neither row times an
+      // allocation); each run still writes every normal from the positions.
+      std::vector<dvec3> n;
       for (int r = 0; r < options.repeat; ++r) {
-        std::vector<dvec3> n;
         FallbackCounts fb;
         const auto t0 = Clock::now();
-        if (creases) {
+        if (creases)
           n = compute_vertex_normals_robust(mesh, w, options.crease_angle, &fb).normals;
-        } else {
-          fast_vertex_normals(mesh, w, index, n);
-          fb = apply_vertex_fallbacks(mesh, index, n);
-        }
+        else
+          fb = robust_vertex_normals(mesh, w, index, n);
         seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
         if (r == 0) {
-          first = std::move(n);
+          first = n;
           row.fallbacks = fb;
         } else if (!same_bits(first, n)) {
           row.repeats_identical = false;
@@ -124,9 +124,7 @@ ComparisonResult run_comparison(const ComparisonInput& input, const ComparisonOp
       }
       if (options.verify_threads > 0 && !creases) {
         const VertexNormalIndex other = build_vertex_normal_index(mesh, options.verify_threads);
-        std::vector<dvec3> n;
-        fast_vertex_normals(mesh, w, other, n);
-        apply_vertex_fallbacks(mesh, other, n);
+        robust_vertex_normals(mesh, w, other, n);
         row.verified_threads = options.verify_threads;
         row.threads_identical = same_bits(first, n);
       }

@@ -1,11 +1,13 @@
-// The vectorised face loop of the vertex-normal weightings (SCENE_FORMAT.md "Vertex normals", issue 3 "fast"):
-// gather a block of faces into structure-of-arrays, run the shared face_core over it, fix up faces outside the
-// direct range with the scalar kernel. Compiled twice (AVX2 and baseline x86-64) and chosen at load time; neither
-// clone may use FMA, so both give the same bits as the scalar face_kernel.
+// The vectorised loops of the vertex-normal weightings (SCENE_FORMAT.md "Vertex normals", issue 3 "fast"): gather a
+// block of faces into structure-of-arrays, run the shared face_core over it (normals and weights, or the corner
+// contributions w * n), fix up faces outside the direct range with the scalar kernel; and the batched unit_or_zero.
+// Compiled three times (AVX-512 with 512-bit vectors, AVX2, baseline x86-64) and chosen once at run time; no clone
+// may contract a * b + c into an FMA (AVX-512 implies FMA in GCC, hence fp-contract=off), so all give the same bits
+// as the scalar face_kernel and unit_or_zero.
 // -fno-trapping-math lets GCC execute both sides of the kernel's selects (the vectoriser needs that); it changes no
 // result: IEEE operations round the same, only the (unused) floating-point exception flags may differ.
 #if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-trapping-math")
+#pragma GCC optimize("no-trapping-math", "fp-contract=off")
 #endif
 #include <cmath>
 
@@ -17,16 +19,55 @@ namespace {
 struct Coords {
   alignas(64) double e1x[face_block_size], e1y[face_block_size], e1z[face_block_size];
   alignas(64) double e2x[face_block_size], e2y[face_block_size], e2z[face_block_size];
+  alignas(64) double outside[face_block_size];  // 1: outside the direct range, redone by the scalar kernel
+  double any_outside;                           // their number (0: nothing to redo)
 };
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define PHONGCL_CLONES __attribute__((target_clones("avx2", "default")))
+#define PHONGCL_X86_CLONES 1
+#define PHONGCL_TARGET_512 __attribute__((target("avx512f,avx512vl,avx512dq,prefer-vector-width=512")))
+#define PHONGCL_TARGET_256 __attribute__((target("avx2")))
 #else
-#define PHONGCL_CLONES
+#define PHONGCL_X86_CLONES 0
 #endif
 
+#define PHONGCL_INLINE inline __attribute__((always_inline))
+
+// Edges of the block's faces (a local origin at p0), and the range test of face_kernel.
+PHONGCL_INLINE void gather(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
+                           std::size_t first, std::size_t n, Coords& c) {
+  const auto edges = [&](std::size_t i, const std::array<std::uint32_t, 3>& t) {
+    const double* p0 = &P[t[0]].x;
+    const double* p1 = &P[t[1]].x;
+    const double* p2 = &P[t[2]].x;
+    c.e1x[i] = p1[0] - p0[0];
+    c.e1y[i] = p1[1] - p0[1];
+    c.e1z[i] = p1[2] - p0[2];
+    c.e2x[i] = p2[0] - p0[0];
+    c.e2y[i] = p2[1] - p0[1];
+    c.e2z[i] = p2[2] - p0[2];
+  };
+  if (ids) {
+    for (std::size_t i = 0; i < n; ++i) edges(i, T[ids[first + i]]);
+  } else {
+    const auto* Tb = T + first;
+    for (std::size_t i = 0; i < n; ++i) edges(i, Tb[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = std::max(std::max(std::max(std::fabs(c.e1x[i]), std::fabs(c.e1y[i])),
+                                       std::max(std::fabs(c.e1z[i]), std::fabs(c.e2x[i]))),
+                              std::max(std::fabs(c.e2y[i]), std::fabs(c.e2z[i])));
+    c.outside[i] = (m >= kernel_small && m <= kernel_large) ? 0.0 : 1.0;  // NaN: outside
+  }
+  double any = 0.0;
+  for (std::size_t i = 0; i < n; ++i) any += c.outside[i];
+  c.any_outside = any;
+}
+
 template <NormalWeighting W>
-inline void core_loop(const Coords& c, std::size_t n, FaceBlock& out) {
+PHONGCL_INLINE void body_block(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
+                               std::size_t first, std::size_t n, FaceBlock& out, Coords& c) {
+  gather(P, T, ids, first, n, c);
   for (std::size_t i = 0; i < n; ++i) {
     const bool ok = face_core<W>(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], out.nx[i], out.ny[i],
                                  out.nz[i], out.w0[i], out.w1[i], out.w2[i]);
@@ -34,45 +75,191 @@ inline void core_loop(const Coords& c, std::size_t n, FaceBlock& out) {
   }
 }
 
-PHONGCL_CLONES void loop_uniform(const Coords& c, std::size_t n, FaceBlock& o) {
-  core_loop<NormalWeighting::uniform>(c, n, o);
+// The angle weighting's staged loop (see face_geometry): geometry, then both corners' atan arguments, then the
+// weights and products.
+struct AngleStages {
+  alignas(64) double nx[face_block_size], ny[face_block_size], nz[face_block_size], len[face_block_size];
+  alignas(64) double okd[face_block_size], d0[face_block_size], d1[face_block_size];
+  alignas(64) double t0[face_block_size], p0[face_block_size], q0[face_block_size], f0[face_block_size];
+  alignas(64) double t1[face_block_size], p1[face_block_size], q1[face_block_size], f1[face_block_size];
+};
+
+PHONGCL_INLINE void store_parts(const AtanParts& a, std::size_t i, double* t, double* p, double* q, double* f) {
+  t[i] = a.t;
+  p[i] = a.p;
+  q[i] = a.q;
+  f[i] = (a.reduce ? 1.0 : 0.0) + (a.swap ? 2.0 : 0.0) + (a.negative ? 4.0 : 0.0);
 }
-PHONGCL_CLONES void loop_area(const Coords& c, std::size_t n, FaceBlock& o) {
-  core_loop<NormalWeighting::area>(c, n, o);
+PHONGCL_INLINE AtanParts load_parts(std::size_t i, const double* t, const double* p, const double* q,
+                                    const double* f) {
+  const double code = f[i];
+  const double neg = code >= 4.0 ? 1.0 : 0.0, rest = code - 4.0 * neg, sw = rest >= 2.0 ? 1.0 : 0.0;
+  return AtanParts{t[i], p[i], q[i], rest - 2.0 * sw != 0.0, sw != 0.0, neg != 0.0};
 }
-PHONGCL_CLONES void loop_angle(const Coords& c, std::size_t n, FaceBlock& o) {
-  core_loop<NormalWeighting::angle>(c, n, o);
+
+PHONGCL_INLINE void angle_products(std::size_t n, FaceProducts& out, const Coords& c) {
+  AngleStages g;
+  for (std::size_t i = 0; i < n; ++i) {
+    double a2, b2;
+    const bool ok = face_geometry(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], g.nx[i], g.ny[i],
+                                  g.nz[i], g.len[i], g.okd[i], a2, b2);
+    out.degenerate[i] = ok ? 0.0 : 1.0;
+    angle_dots(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], g.d0[i], g.d1[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    store_parts(atan_parts(g.len[i], g.d0[i]), i, g.t0, g.p0, g.q0, g.f0);
+    store_parts(atan_parts(g.len[i], g.d1[i]), i, g.t1, g.p1, g.q1, g.f1);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    double v0, v1, v2;
+    angle_weights(load_parts(i, g.t0, g.p0, g.q0, g.f0), load_parts(i, g.t1, g.p1, g.q1, g.f1), v0, v1, v2);
+    const double okd = g.okd[i], nx = g.nx[i], ny = g.ny[i], nz = g.nz[i];
+    const double w0 = masked_weight(v0, okd), w1 = masked_weight(v1, okd), w2 = masked_weight(v2, okd);
+    out.x0[i] = w0 * nx;
+    out.y0[i] = w0 * ny;
+    out.z0[i] = w0 * nz;
+    out.x1[i] = w1 * nx;
+    out.y1[i] = w1 * ny;
+    out.z1[i] = w1 * nz;
+    out.x2[i] = w2 * nx;
+    out.y2[i] = w2 * ny;
+    out.z2[i] = w2 * nz;
+  }
 }
-PHONGCL_CLONES void loop_max(const Coords& c, std::size_t n, FaceBlock& o) { core_loop<NormalWeighting::max>(c, n, o); }
+
+template <NormalWeighting W>
+PHONGCL_INLINE void body_products(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
+                                  std::size_t first, std::size_t n, FaceProducts& out, Coords& c) {
+  gather(P, T, ids, first, n, c);
+  if constexpr (W == NormalWeighting::angle) {
+    angle_products(n, out, c);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    double nx, ny, nz, w0, w1, w2;
+    const bool ok = face_core<W>(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], nx, ny, nz, w0, w1, w2);
+    out.x0[i] = w0 * nx;
+    out.y0[i] = w0 * ny;
+    out.z0[i] = w0 * nz;
+    out.x1[i] = w1 * nx;
+    out.y1[i] = w1 * ny;
+    out.z1[i] = w1 * nz;
+    out.x2[i] = w2 * nx;
+    out.y2[i] = w2 * ny;
+    out.z2[i] = w2 * nz;
+    out.degenerate[i] = ok ? 0.0 : 1.0;
+  }
+}
+
+// v / sqrt(v . v) where the largest component is in [2^-500, 2^500] (unit_or_zero's direct branch, same
+// operations); the others are flagged and left for the scalar unit_or_zero.
+// v / sqrt(v . v) where the largest component is in [2^-500, 2^500] (unit_or_zero's direct branch, same
+// operations); the others are divided by 1 (unchanged) and flagged for the scalar unit_or_zero. Through
+// structure-of-arrays copies, which the vectoriser turns into permutes.
+PHONGCL_INLINE void body_unit(double* v, std::size_t n, double* flag) {
+  alignas(64) double x[face_block_size], y[face_block_size], z[face_block_size];
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = v[3 * i];
+    y[i] = v[3 * i + 1];
+    z[i] = v[3 * i + 2];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = std::max(std::max(std::fabs(x[i]), std::fabs(y[i])), std::fabs(z[i]));
+    const bool direct = m >= 0x1p-500 && m <= 0x1p500;
+    const double s = std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
+    const double d = direct ? s : 1.0;
+    x[i] = x[i] / d;
+    y[i] = y[i] / d;
+    z[i] = z[i] / d;
+    flag[i] = direct ? 0.0 : 1.0;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    v[3 * i] = x[i];
+    v[3 * i + 1] = y[i];
+    v[3 * i + 2] = z[i];
+  }
+}
+
+using BlockFn = void (*)(const dvec3*, const std::array<std::uint32_t, 3>*, const std::uint32_t*, std::size_t,
+                         std::size_t, FaceBlock&, Coords&);
+using ProductsFn = void (*)(const dvec3*, const std::array<std::uint32_t, 3>*, const std::uint32_t*, std::size_t,
+                            std::size_t, FaceProducts&, Coords&);
+using UnitFn = void (*)(double*, std::size_t, double*);
+
+#define PHONGCL_DEFINE_VARIANT(SUFFIX, TARGET)                                                                    \
+  template <NormalWeighting W>                                                                                    \
+  TARGET void block_##SUFFIX(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,     \
+                             std::size_t first, std::size_t n, FaceBlock& out, Coords& c) {                       \
+    body_block<W>(P, T, ids, first, n, out, c);                                                                   \
+  }                                                                                                               \
+  template <NormalWeighting W>                                                                                    \
+  TARGET void products_##SUFFIX(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,  \
+                                std::size_t first, std::size_t n, FaceProducts& out, Coords& c) {                 \
+    body_products<W>(P, T, ids, first, n, out, c);                                                                \
+  }                                                                                                               \
+  TARGET void unit_##SUFFIX(double* v, std::size_t n, double* flag) { body_unit(v, n, flag); }
+
+PHONGCL_DEFINE_VARIANT(base, )
+#if PHONGCL_X86_CLONES
+PHONGCL_DEFINE_VARIANT(v512, PHONGCL_TARGET_512)
+PHONGCL_DEFINE_VARIANT(v256, PHONGCL_TARGET_256)
+#endif
+
+struct Dispatch {
+  BlockFn block[4];
+  ProductsFn products[4];
+  UnitFn unit;
+};
+
+
+#define PHONGCL_TABLE(SUFFIX)                                                                                       \
+  Dispatch {                                                                                                      \
+    {block_##SUFFIX<NormalWeighting::uniform>, block_##SUFFIX<NormalWeighting::area>,                             \
+     block_##SUFFIX<NormalWeighting::angle>, block_##SUFFIX<NormalWeighting::max>},                               \
+        {products_##SUFFIX<NormalWeighting::uniform>, products_##SUFFIX<NormalWeighting::area>,                   \
+         products_##SUFFIX<NormalWeighting::angle>, products_##SUFFIX<NormalWeighting::max>},                     \
+        unit_##SUFFIX                                                                                             \
+  }
+
+// Chosen once: the widest clone the CPU runs. Every clone gives the same bits (no FMA, IEEE operations).
+const Dispatch& dispatch() {
+  static const Dispatch d = [] {
+#if PHONGCL_X86_CLONES
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+        __builtin_cpu_supports("avx512dq"))
+      return PHONGCL_TABLE(v512);
+    if (__builtin_cpu_supports("avx2")) return PHONGCL_TABLE(v256);
+#endif
+    return PHONGCL_TABLE(base);
+  }();
+  return d;
+}
+
+int slot(NormalWeighting w) {
+  switch (w) {
+    case NormalWeighting::uniform: return 0;
+    case NormalWeighting::area: return 1;
+    case NormalWeighting::angle: return 2;
+    case NormalWeighting::max: return 3;
+    case NormalWeighting::file: break;
+  }
+  return -1;
+}
 
 }  // namespace
 
 void face_block(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
                 std::size_t first, std::size_t count, FaceBlock& out) {
-  Coords c{};
-  unsigned char outside[face_block_size];
+  const int s = slot(w);
+  if (s < 0) return;
+  Coords c;
+  dispatch().block[s](P, T, ids, first, count, out, c);
+  if (c.any_outside == 0.0) [[likely]]
+    return;
   for (std::size_t i = 0; i < count; ++i) {
-    const auto& t = T[ids ? ids[first + i] : first + i];
-    const dvec3 p0 = P[t[0]], e1 = P[t[1]] - p0, e2 = P[t[2]] - p0;
-    c.e1x[i] = e1.x;
-    c.e1y[i] = e1.y;
-    c.e1z[i] = e1.z;
-    c.e2x[i] = e2.x;
-    c.e2y[i] = e2.y;
-    c.e2z[i] = e2.z;
-    const double m = std::max({std::fabs(e1.x), std::fabs(e1.y), std::fabs(e1.z), std::fabs(e2.x), std::fabs(e2.y),
-                               std::fabs(e2.z)});
-    outside[i] = !(m >= kernel_small && m <= kernel_large);
-  }
-  switch (w) {
-    case NormalWeighting::uniform: loop_uniform(c, count, out); break;
-    case NormalWeighting::area: loop_area(c, count, out); break;
-    case NormalWeighting::angle: loop_angle(c, count, out); break;
-    case NormalWeighting::max: loop_max(c, count, out); break;
-    case NormalWeighting::file: return;
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!outside[i]) continue;
+    if (c.outside[i] == 0.0) [[likely]]
+      continue;
     const auto& t = T[ids ? ids[first + i] : first + i];
     const FaceResult r = face_kernel(w, P[t[0]], P[t[1]], P[t[2]]);
     out.nx[i] = r.normal.x;
@@ -83,6 +270,51 @@ void face_block(NormalWeighting w, const dvec3* P, const std::array<std::uint32_
     out.w2[i] = r.w[2];
     out.degenerate[i] = r.degenerate ? 1.0 : 0.0;
   }
+}
+
+void face_products(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T,
+                   const std::uint32_t* ids, std::size_t first, std::size_t count, FaceProducts& out) {
+  const int s = slot(w);
+  if (s < 0) return;
+  Coords c;
+  dispatch().products[s](P, T, ids, first, count, out, c);
+  if (c.any_outside == 0.0) [[likely]]
+    return;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (c.outside[i] == 0.0) [[likely]]
+      continue;
+    const auto& t = T[ids ? ids[first + i] : first + i];
+    const FaceResult r = face_kernel(w, P[t[0]], P[t[1]], P[t[2]]);
+    const dvec3 p0 = r.w[0] * r.normal, p1 = r.w[1] * r.normal, p2 = r.w[2] * r.normal;
+    out.x0[i] = p0.x;
+    out.y0[i] = p0.y;
+    out.z0[i] = p0.z;
+    out.x1[i] = p1.x;
+    out.y1[i] = p1.y;
+    out.z1[i] = p1.z;
+    out.x2[i] = p2.x;
+    out.y2[i] = p2.y;
+    out.z2[i] = p2.z;
+    out.degenerate[i] = r.degenerate ? 1.0 : 0.0;
+  }
+}
+
+std::size_t unit_or_zero_all(dvec3* v, std::size_t n) {
+  static_assert(sizeof(dvec3) == 3 * sizeof(double), "dvec3 is three packed doubles");
+  const UnitFn fn = dispatch().unit;
+  alignas(64) double flag[face_block_size];
+  std::size_t zeros = 0;
+  for (std::size_t first = 0; first < n; first += face_block_size) {
+    const std::size_t count = std::min(face_block_size, n - first);
+    fn(&v[first].x, count, flag);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (flag[i] == 0.0) [[likely]]
+        continue;
+      v[first + i] = unit_or_zero(v[first + i]);  // x / 1 left it unchanged
+      zeros += v[first + i] == dvec3(0.0);
+    }
+  }
+  return zeros;
 }
 
 }  // namespace phongcl::normals_detail

@@ -29,30 +29,45 @@ inline constexpr double degenerate_ratio_sq = 1e-24;
 // approximation on |t| <= 0.66, relative error about 1e-16) after folding into [0, 1] by swapping y and |x|. Written
 // without branches (selects only) so that the face loop vectorises; libm's atan2 with its unpredictable branches
 // made the angle weighting four times slower than the uniform one. The result is within a few ulps of atan2.
-inline double corner_angle(double y, double x) {
-  constexpr double pi = 3.14159265358979323846, pi_2 = 1.57079632679489661923, pi_4 = 0.78539816339744830962;
-  constexpr double morebits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
+// Split in two halves (atan_parts: the folded argument and the rational's p and q; atan_finish: from p / q to the
+// angle) so that the face kernel can share one division between the three corners' p / q (face_core).
+struct AtanParts {
+  double t, p, q;
+  bool reduce, swap, negative;
+};
+[[gnu::always_inline]] inline AtanParts atan_parts(double y, double x) {
   // Every operation runs unconditionally and is then selected: a conditional floating-point operation "could trap"
   // (GCC's default -ftrapping-math) and would stop the if-conversion that the vectoriser needs.
+  AtanParts a;
   const double ax = std::fabs(x);
-  const bool swap = y > ax;
-  const double lo = swap ? ax : y, hi = swap ? y : ax;
+  a.swap = y > ax;
+  const double lo = a.swap ? ax : y, hi = a.swap ? y : ax;
   // a = lo / hi in [0, 1]; above 0.66 use atan(a) = pi/4 + atan((lo - hi) / (lo + hi)).
   const double hi66 = 0.66 * hi, diff = lo - hi, sum = lo + hi;
-  const bool reduce = lo > hi66;
-  const double t = (reduce ? diff : lo) / (reduce ? sum : hi);
-  const double z = t * t;
-  const double p = (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) *
-                        z - 1.228866684490136173410e2) * z - 6.485021904942025371773e1;
-  const double q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z +
-                     4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z + 1.945506571482613964425e2;
-  const double a0 = t + t * (z * p / q);
-  const double a1 = a0 + (reduce ? pi_4 + 0.5 * morebits : 0.0);
-  const double a1s = (pi_2 - a1) + morebits;  // atan(y/|x|) = pi/2 - atan(|x|/y)
-  const double a2 = swap ? a1s : a1;
-  const double a2n = (pi - a2) + 2.0 * morebits;
-  const double a = x < 0.0 ? a2n : a2;
+  a.reduce = lo > hi66;
+  a.t = (a.reduce ? diff : lo) / (a.reduce ? sum : hi);
+  const double z = a.t * a.t;
+  a.p = z * ((((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+              1.228866684490136173410e2) * z - 6.485021904942025371773e1);
+  // q >= 194.55 (z >= 0) and < 460 (z <= 0.66^2): a product of three q never over- or underflows.
+  a.q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+         4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  a.negative = x < 0.0;
   return a;
+}
+[[gnu::always_inline]] inline double atan_finish(const AtanParts& a, double p_over_q) {
+  constexpr double pi = 3.14159265358979323846, pi_2 = 1.57079632679489661923, pi_4 = 0.78539816339744830962;
+  constexpr double morebits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
+  const double a0 = a.t + a.t * p_over_q;
+  const double a1 = a0 + (a.reduce ? pi_4 + 0.5 * morebits : 0.0);
+  const double a1s = (pi_2 - a1) + morebits;  // atan(y/|x|) = pi/2 - atan(|x|/y)
+  const double a2 = a.swap ? a1s : a1;
+  const double a2n = (pi - a2) + 2.0 * morebits;
+  return a.negative ? a2n : a2;
+}
+inline double corner_angle(double y, double x) {
+  const AtanParts a = atan_parts(y, x);
+  return atan_finish(a, a.p / a.q);
 }
 
 struct FaceResult {
@@ -63,16 +78,21 @@ struct FaceResult {
 
 // The per-face arithmetic on edges e1 = p1 - p0, e2 = p2 - p0 in the direct range: straight-line code with selects
 // only, inlined into the vectorised block loop (face_block) and into the scalar paths, so every path gives the same
-// bits. Returns false when the face is degenerate (normal and weights then 0).
-template <NormalWeighting W>
-inline bool face_core(double e1x, double e1y, double e1z, double e2x, double e2y, double e2z, double& nx, double& ny,
-                      double& nz, double& w0, double& w1, double& w2) {
+// bits (always inlined: a call in the block loop would stop its vectorisation). Returns false when the face is
+// degenerate (normal and weights then 0).
+// face_core in stages (the block loop of the angle weighting runs them as separate loops, which keeps the
+// out-of-order core busy across faces instead of waiting on one face's chain of divisions; same operations, same
+// bits). Geometry: unit normal (or +-0), |c| (1 for a degenerate face), okd = 1 or 0; returns ok.
+[[gnu::always_inline]] inline bool face_geometry(double e1x, double e1y, double e1z, double e2x, double e2y,
+                                                 double e2z, double& nx, double& ny, double& nz, double& len,
+                                                 double& okd, double& a2, double& b2) {
   const double cx = e1y * e2z - e1z * e2y, cy = e1z * e2x - e1x * e2z, cz = e1x * e2y - e1y * e2x;
   const double cc = cx * cx + cy * cy + cz * cz;
-  const double a2 = e1x * e1x + e1y * e1y + e1z * e1z, b2 = e2x * e2x + e2y * e2y + e2z * e2z;
+  a2 = e1x * e1x + e1y * e1y + e1z * e1z;
+  b2 = e2x * e2x + e2y * e2y + e2z * e2z;
   const bool ok = (cc > degenerate_ratio_sq * a2 * b2) & (cc <= 1.7976931348623157e308);  // NaN and inf fail
-  const double okd = ok ? 1.0 : 0.0;
-  const double len = std::sqrt(cc * okd + (1.0 - okd));  // cc, or 1 for a degenerate face (cc is finite here)
+  okd = ok ? 1.0 : 0.0;
+  len = std::sqrt(cc * okd + (1.0 - okd));  // cc, or 1 for a degenerate face (cc is finite here)
   const double inv = 1.0 / len;
   // Masks by multiplication, not selects: GCC sinks a selected operand's computation into a branch, and a
   // conditional division "could trap" (-ftrapping-math), which stops the vectoriser. A degenerate face's normal is
@@ -80,15 +100,56 @@ inline bool face_core(double e1x, double e1y, double e1z, double e2x, double e2y
   nx = cx * inv * okd;
   ny = cy * inv * okd;
   nz = cz * inv * okd;
+  return ok;
+}
+
+// The dot products of the angle weighting's corners 0 and 1 (|e1 x e2| is the same 2 * area at every corner;
+// only the dot products differ). e3 = p2 - p1 = e2 - e1.
+[[gnu::always_inline]] inline void angle_dots(double e1x, double e1y, double e1z, double e2x, double e2y, double e2z,
+                                              double& d0, double& d1) {
+  const double e3x = e2x - e1x, e3y = e2y - e1y, e3z = e2z - e1z;
+  d0 = e1x * e2x + e1y * e2y + e1z * e2z;
+  d1 = -(e1x * e3x + e1y * e3y + e1z * e3z);
+}
+
+// Corners 0 and 1 through the atan, their rationals p_k / q_k sharing one division (q_k in [194, 460], so the
+// product is safe; each quotient is then within 2 ulps, which moves an angle by about 1 ulp); corner 2 as
+// pi - v0 - v1 (the angles of a triangle sum to pi): 3 divisions per face instead of 6. Its absolute error is a few
+// ulps of pi (< 1e-15 rad), negligible against the about 2 pi of weight around a vertex; clamped at 0 for a needle
+// whose third angle is below that.
+[[gnu::always_inline]] inline void angle_weights(const AtanParts& a0, const AtanParts& a1, double& v0, double& v1,
+                                                 double& v2) {
+  const double s = 1.0 / (a0.q * a1.q);
+  v0 = atan_finish(a0, a0.p * (a1.q * s));
+  v1 = atan_finish(a1, a1.p * (a0.q * s));
+  constexpr double pi_hi = 3.14159265358979311600e+00, pi_lo = 1.22464679914735317723e-16;  // pi = hi + lo
+  const double rest = ((pi_hi - v0) - v1) + pi_lo;
+  v2 = rest > 0.0 ? rest : 0.0;
+}
+
+// A weight that overflows (Max at a needle with an edge near underflow) drops the face out: 0, never inf or NaN.
+[[gnu::always_inline]] inline double masked_weight(double v, double okd) {
+  constexpr double big = 1.7976931348623157e308;
+  return (v <= big ? v : 0.0) * okd;
+}
+
+// The per-face arithmetic on edges e1 = p1 - p0, e2 = p2 - p0 in the direct range: straight-line code with selects
+// only, inlined into the vectorised block loop (face_block) and into the scalar paths, so every path gives the same
+// bits (always inlined: a call in the block loop would stop its vectorisation). Returns false when the face is
+// degenerate (normal and weights then 0).
+template <NormalWeighting W>
+[[gnu::always_inline]] inline bool face_core(double e1x, double e1y, double e1z, double e2x, double e2y, double e2z,
+                                             double& nx, double& ny, double& nz, double& w0, double& w1,
+                                             double& w2) {
+  double len, okd, a2, b2;
+  const bool ok = face_geometry(e1x, e1y, e1z, e2x, e2y, e2z, nx, ny, nz, len, okd, a2, b2);
   double v0 = 1.0, v1 = 1.0, v2 = 1.0;
   if constexpr (W == NormalWeighting::area) {
     v0 = v1 = v2 = len;
   } else if constexpr (W == NormalWeighting::angle) {
-    // |e1 x e2| is the same 2 * area at every corner; only the dot products differ. e3 = p2 - p1 = e2 - e1.
-    const double e3x = e2x - e1x, e3y = e2y - e1y, e3z = e2z - e1z;
-    v0 = corner_angle(len, e1x * e2x + e1y * e2y + e1z * e2z);
-    v1 = corner_angle(len, -(e1x * e3x + e1y * e3y + e1z * e3z));
-    v2 = corner_angle(len, e2x * e3x + e2y * e3y + e2z * e3z);
+    double d0, d1;
+    angle_dots(e1x, e1y, e1z, e2x, e2y, e2z, d0, d1);
+    angle_weights(atan_parts(len, d0), atan_parts(len, d1), v0, v1, v2);
   } else if constexpr (W == NormalWeighting::max) {
     // |e1 x e2| / (|a|² |b|²) with the corner's two edges (Max 1999), one division for all three corners.
     const double e3x = e2x - e1x, e3y = e2y - e1y, e3z = e2z - e1z;
@@ -99,11 +160,9 @@ inline bool face_core(double e1x, double e1y, double e1z, double e2x, double e2y
     v1 = r * b2;
     v2 = r * a2;
   }
-  // A weight that overflows (Max at a needle with an edge near underflow) drops the face out: 0, never inf or NaN.
-  constexpr double big = 1.7976931348623157e308;
-  w0 = (v0 <= big ? v0 : 0.0) * okd;
-  w1 = (v1 <= big ? v1 : 0.0) * okd;
-  w2 = (v2 <= big ? v2 : 0.0) * okd;
+  w0 = masked_weight(v0, okd);
+  w1 = masked_weight(v1, okd);
+  w2 = masked_weight(v2, okd);
   return ok;
 }
 
@@ -149,11 +208,11 @@ inline FaceResult face_kernel(NormalWeighting w, const dvec3& p0, const dvec3& p
   return FaceResult{};
 }
 
-// Faces [first, first + count) (count <= face_block_size) of a triangle list, as structure-of-arrays: normal,
-// weights, degenerate flag. Gathers the coordinates, runs face_core over the block in a loop the compiler
-// vectorises (AVX2 where the CPU has it, no FMA: the same bits as the scalar kernel), then redoes faces outside the
-// direct range with face_kernel. Defined in normals/face_block.cpp.
-inline constexpr std::size_t face_block_size = 256;
+// Faces [first, first + count) (count <= face_block_size; 128 keeps a block's arrays in L1) of a triangle list,
+// as structure-of-arrays: normal, weights, degenerate flag. Gathers the coordinates, runs face_core over the block
+// in a loop the compiler vectorises (AVX-512 or AVX2 where the CPU has it, no FMA: the same bits as the scalar
+// kernel), then redoes faces outside the direct range with face_kernel. Defined in normals/face_block.cpp.
+inline constexpr std::size_t face_block_size = 128;
 struct FaceBlock {
   alignas(64) double nx[face_block_size], ny[face_block_size], nz[face_block_size];
   alignas(64) double w0[face_block_size], w1[face_block_size], w2[face_block_size];
@@ -162,11 +221,27 @@ struct FaceBlock {
 void face_block(NormalWeighting w, const dvec3* positions, const std::array<std::uint32_t, 3>* triangles,
                 const std::uint32_t* face_ids, std::size_t first, std::size_t count, FaceBlock& out);
 
+// The same faces as corner contributions w_k * n_f (component-wise, so the same bits as weight * face_normal in
+// the render path's sums): what the fast path adds into its vertex sums, computed in the vectorised loop.
+struct FaceProducts {
+  alignas(64) double x0[face_block_size], y0[face_block_size], z0[face_block_size];
+  alignas(64) double x1[face_block_size], y1[face_block_size], z1[face_block_size];
+  alignas(64) double x2[face_block_size], y2[face_block_size], z2[face_block_size];
+  alignas(64) double degenerate[face_block_size];  // 1 or 0
+};
+void face_products(NormalWeighting w, const dvec3* positions, const std::array<std::uint32_t, 3>* triangles,
+                   const std::uint32_t* face_ids, std::size_t first, std::size_t count, FaceProducts& out);
+
+// unit_or_zero (below) on v[0, n), in place, vectorised: the same bits. Returns how many results are zero.
+std::size_t unit_or_zero_all(dvec3* v, std::size_t n);
+
 // normalize() that never makes NaN: zero (or non-finite) gives exactly zero; tiny or huge sums are scaled by an
 // exact power of two first so the squared length cannot under- or overflow. (0, 0, w) gives exactly (0, 0, 1).
 inline dvec3 unit_or_zero(const dvec3& v) {
   const double m = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
   if (!(m > 0.0) || !std::isfinite(m)) return dvec3(0.0);
+  // v / |v| (correctly rounded per component: (3, 4, 0) gives exactly (0.6, 0.8, 0)); the batched
+  // unit_or_zero_all does the same operations, so every path keeps the same bits.
   if (m >= 0x1p-500 && m <= 0x1p500) [[likely]]
     return v / std::sqrt(glm::dot(v, v));
   int k = 0;

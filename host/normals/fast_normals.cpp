@@ -15,46 +15,62 @@ using glm::dvec3;
 using normals_detail::unit_or_zero;
 
 // Sums in face order (blocks of face_block_size): the same additions, in the same order, as compute_vertex_normals'
-// fan sums. With one thread every face, scattered; with more, only this thread's faces (those touching its vertex
-// range, in increasing order), each adding only to its own vertices; a face on a range boundary is computed by both
-// threads, with the same bits.
-void accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index, int t,
-                std::vector<dvec3>& sums) {
+// fan sums (the contributions w_k * n_f come from the vectorised face loop, the same products as there). A
+// degenerate face adds +-0 (its normal and weights are 0), which changes no bit of a sum that starts at +0, so
+// there is no test. With one thread every face; with more, only this thread's faces (those touching its vertex
+// range, in increasing order), each adding only to its own vertices; a face on a range boundary is computed by
+// both threads, with the same bits. Then the thread's range is normalised. Returns the number of zero normals.
+// (Tried and measured slower: starting each sum at its vertex's first corner and normalising right after its
+// last, to save the zeroing and normalising passes: the selects and the scattered normalisation cost more.)
+std::size_t accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index, int t, dvec3* sums) {
   const bool all = index.threads == 1;
   const std::uint32_t* ids = all ? nullptr : index.thread_faces[t].data();
   const std::size_t n = all ? mesh.triangles.size() : index.thread_faces[t].size();
   const std::uint32_t lo = index.vertex_begin[t], hi = index.vertex_begin[t + 1];
-  const auto& T = mesh.triangles;
-  normals_detail::FaceBlock block;
+  const auto* T = mesh.triangles.data();
+  std::fill(sums + lo, sums + hi, dvec3(0.0));
+  normals_detail::FaceProducts b;
   for (std::size_t first = 0; first < n; first += normals_detail::face_block_size) {
     const std::size_t count = std::min(normals_detail::face_block_size, n - first);
-    normals_detail::face_block(w, mesh.positions.data(), T.data(), ids, first, count, block);
-    for (std::size_t i = 0; i < count; ++i) {
-      if (block.degenerate[i]) continue;  // adding 0 * 0 would not change a bit
-      const auto& tri = T[ids ? ids[first + i] : first + i];
-      const dvec3 nf(block.nx[i], block.ny[i], block.nz[i]);
-      const double wk[3] = {block.w0[i], block.w1[i], block.w2[i]};
-      for (int k = 0; k < 3; ++k)
-        if (all || (tri[k] >= lo && tri[k] < hi)) sums[tri[k]] += wk[k] * nf;
+    normals_detail::face_products(w, mesh.positions.data(), T, ids, first, count, b);
+    if (all) {
+      for (std::size_t i = 0; i < count; ++i) {
+        const auto& tri = T[first + i];
+        dvec3& s0 = sums[tri[0]];
+        s0.x += b.x0[i], s0.y += b.y0[i], s0.z += b.z0[i];
+        dvec3& s1 = sums[tri[1]];
+        s1.x += b.x1[i], s1.y += b.y1[i], s1.z += b.z1[i];
+        dvec3& s2 = sums[tri[2]];
+        s2.x += b.x2[i], s2.y += b.y2[i], s2.z += b.z2[i];
+      }
+    } else {
+      for (std::size_t i = 0; i < count; ++i) {
+        const auto& tri = T[ids[first + i]];
+        if (tri[0] >= lo && tri[0] < hi) sums[tri[0]] += dvec3(b.x0[i], b.y0[i], b.z0[i]);
+        if (tri[1] >= lo && tri[1] < hi) sums[tri[1]] += dvec3(b.x1[i], b.y1[i], b.z1[i]);
+        if (tri[2] >= lo && tri[2] < hi) sums[tri[2]] += dvec3(b.x2[i], b.y2[i], b.z2[i]);
+      }
     }
   }
+  return normals_detail::unit_or_zero_all(sums + lo, hi - lo);
 }
 
-void run_threads(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index,
-                 std::vector<dvec3>& normals) {
-  const auto work = [&](int t) {
-    accumulate(mesh, w, index, t, normals);
-    for (std::uint32_t v = index.vertex_begin[t]; v < index.vertex_begin[t + 1]; ++v)
-      normals[v] = unit_or_zero(normals[v]);
-  };
+// Returns the number of zero normals (isolated vertices included).
+std::size_t run_threads(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index,
+                        std::vector<dvec3>& normals) {
+  std::vector<std::size_t> zeros(index.threads, 0);
+  const auto work = [&](int t) { zeros[t] = accumulate(mesh, w, index, t, normals.data()); };
   if (index.threads == 1) {
     work(0);
-    return;
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < index.threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
   }
-  std::vector<std::thread> pool;
-  for (int t = 1; t < index.threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool) th.join();
+  std::size_t total = 0;
+  for (const auto z : zeros) total += z;
+  return total;
 }
 
 // The fallback rules on "slots" (fans or vertices): fan_of(f, k) gives the slot of corner k of face f. Sums run in
@@ -140,9 +156,21 @@ void fast_vertex_normals(const TriMesh& mesh, NormalWeighting weighting, const V
                          std::vector<glm::dvec3>& normals) {
   PHONGCL_CHECK(index.vertices == mesh.positions.size() && index.triangles == mesh.triangles.size(),
                 "index built for another mesh");
-  normals.assign(mesh.positions.size(), dvec3(0.0));
   PHONGCL_CHECK(weighting != NormalWeighting::file, "file normals have no weighting");
+  normals.resize(mesh.positions.size());  // every thread zeroes its own range first
   run_threads(mesh, weighting, index, normals);
+}
+
+FallbackCounts robust_vertex_normals(const TriMesh& mesh, NormalWeighting weighting, const VertexNormalIndex& index,
+                                     std::vector<glm::dvec3>& normals) {
+  PHONGCL_CHECK(index.vertices == mesh.positions.size() && index.triangles == mesh.triangles.size(),
+                "index built for another mesh");
+  PHONGCL_CHECK(weighting != NormalWeighting::file, "file normals have no weighting");
+  normals.resize(mesh.positions.size());
+  // Isolated vertices are always zero; any other zero needs the fallback pass (the same as
+  // apply_vertex_fallbacks, which finds nothing to do otherwise).
+  if (run_threads(mesh, weighting, index, normals) == index.isolated) return FallbackCounts{};
+  return apply_vertex_fallbacks(mesh, index, normals);
 }
 
 FallbackCounts apply_vertex_fallbacks(const TriMesh& mesh, const VertexNormalIndex& index,

@@ -16,9 +16,10 @@
 namespace phongcl {
 
 // Topology prepared once per mesh and thread count (like OpenMesh's halfedge structure, it is not part of a timed
-// normal computation). Thread t owns the vertices [vertex_begin[t], vertex_begin[t + 1]) and walks, in increasing
-// order, the faces that touch them; each vertex's sum therefore runs over its faces in face order whatever the
-// thread count, which makes the result bit-identical for every thread count.
+// normal computation: it depends on the triangles only, never on the positions). Thread t owns the vertices
+// [vertex_begin[t], vertex_begin[t + 1]) and walks, in increasing order, the faces that touch them; each vertex's
+// sum therefore runs over its faces in face order whatever the thread count, which makes the result bit-identical
+// for every thread count.
 struct VertexNormalIndex {
   std::size_t vertices = 0, triangles = 0;
   int threads = 1;
@@ -47,6 +48,11 @@ void fast_vertex_normals(const TriMesh& mesh, NormalWeighting weighting, const V
 // replaced (rules of FallbackCounts, evaluated against the first-pass normals, so the result is order-free).
 FallbackCounts apply_vertex_fallbacks(const TriMesh& mesh, const VertexNormalIndex& index,
                                       std::vector<glm::dvec3>& normals);
+
+// fast_vertex_normals followed by apply_vertex_fallbacks, the same bits and counts; the zero test is fused into the
+// normalisation, so a mesh with no zero fan (the usual case) costs no extra pass.
+FallbackCounts robust_vertex_normals(const TriMesh& mesh, NormalWeighting weighting, const VertexNormalIndex& index,
+                                     std::vector<glm::dvec3>& normals);
 
 // compute_vertex_normals (creases and all) with the same fallback applied to its zero fans.
 CornerNormals compute_vertex_normals_robust(const TriMesh& mesh, NormalWeighting weighting, double crease_angle,
