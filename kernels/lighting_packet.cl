@@ -28,6 +28,8 @@ inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global 
                                      float shininess, uint* shadow_rays) {
   float16 acc_r = (float16)(0.0f), acc_g = (float16)(0.0f), acc_b = (float16)(0.0f);
   uint rays = 0;
+  /* Materials without a specular term (a matte floor) skip the 16-lane pow(): it is most of the shading cost. */
+  const int has_specular = ks.x != 0.0f || ks.y != 0.0f || ks.z != 0.0f;
   for (uint c = 0; c < chunks; ++c) {
     __global const float* chunk = light_soa + c * (PCL_LF_COUNT * PCL_PACKET);
     float16 kind = LF(PCL_LF_KIND);
@@ -88,6 +90,7 @@ inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global 
     float16 diffuse = k * scale;
     float16 spec = (float16)(0.0f);
 #if PHONGCL_SPECULAR
+    if (has_specular) {
 #if PHONGCL_BLINN
     float16 hx = lx + V.x, hy = ly + V.y, hz = lz + V.z;
     float16 hl = sqrt(hx * hx + hy * hy + hz * hz);
@@ -98,6 +101,7 @@ inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global 
     float16 sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
 #endif
     spec = pow(sp, (float16)(shininess)) * scale;
+    }
 #endif
     float16 zero = (float16)(0.0f);
     acc_r += select(zero, LF(PCL_LF_IR) * (kd.x * diffuse + ks.x * spec), active);
