@@ -2,8 +2,11 @@
 // mesh files against the mean of the schemes, and the convergence fit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
+#include <utility>
 
 #include "core/error.h"
 #include "normals/comparison.h"
@@ -16,23 +19,26 @@ namespace {
 using glm::dvec3;
 
 TEST(NormalsComparison, SurfacesLieOnTheirShapes) {
-  // Every vertex on the implicit surface (1e-14: rounding of sin/cos), true normals unit and outward (along the
-  // gradient), triangles oriented outward, counts as documented, the same mesh for the same seed.
+  // Every vertex on the implicit surface (1e-14: rounding of sin/cos/tan and of q/|q|), true normals unit and
+  // outward (along the gradient), counts as documented (torus 2N × N cells; sphere and ellipsoid a cube sphere,
+  // 6N² cells, 6N² + 2 vertices with cube edges and corners shared), the same mesh for the same seed.
   for (const SurfaceKind k : {SurfaceKind::sphere, SurfaceKind::torus, SurfaceKind::ellipsoid})
     for (const Tessellation t : {Tessellation::regular, Tessellation::irregular}) {
       SCOPED_TRACE(std::string(to_string(k)) + " " + to_string(t));
       SurfaceSpec spec{k, t, 12, 0.0, 5};
       const SurfaceMesh s = make_surface(spec);
-      const std::size_t grid = k == SurfaceKind::torus ? 2 * 12 * 12 : 2 * 12 * 11 + 2;
-      const std::size_t base_tris = 2 * 24 * 12 - (k == SurfaceKind::torus ? 0 : 2 * 24);
+      const bool torus = k == SurfaceKind::torus;
+      const std::size_t grid = torus ? 2 * 12 * 12 : 6 * 12 * 12 + 2;
+      const std::size_t base_tris = torus ? 2 * 24 * 12 : 12 * 12 * 12;
       const std::size_t splits = t == Tessellation::irregular ? base_tris / 4 : 0;
       EXPECT_EQ(s.mesh.positions.size(), grid + splits);
       EXPECT_EQ(s.mesh.triangles.size(), base_tris + 2 * splits);
+      EXPECT_DOUBLE_EQ(s.cell, torus ? M_PI / 12 : M_PI / 24);
       for (std::size_t v = 0; v < s.mesh.positions.size(); ++v) {
         const dvec3 p = s.mesh.positions[v];
         double f = 0.0;
         dvec3 grad;
-        if (k == SurfaceKind::torus) {
+        if (torus) {
           const double q = std::sqrt(p.x * p.x + p.y * p.y);
           f = (q - 1.0) * (q - 1.0) + p.z * p.z - 0.25;
           grad = dvec3((q - 1.0) * p.x / q, (q - 1.0) * p.y / q, p.z);
@@ -44,23 +50,66 @@ TEST(NormalsComparison, SurfacesLieOnTheirShapes) {
         EXPECT_NEAR(f, 0.0, 1e-14);
         EXPECT_LT(angular_error_deg(s.true_normals[v], grad), 1e-10);
       }
-      // Outward: all of them on regular meshes; irregular ones may fold a few thin triangles near a pole in 3D
-      // (consistent orientation is kept, not repaired per triangle), so 99 %.
+      // Outward: every triangle, regular or irregular (the cube sphere has no poles where a jittered triangle could
+      // fold; ±0.25 cell keeps every parameter triangle counter-clockwise).
       std::size_t outward = 0;
       for (const auto& tri : s.mesh.triangles) {
         const dvec3 c = glm::cross(s.mesh.positions[tri[1]] - s.mesh.positions[tri[0]],
                                    s.mesh.positions[tri[2]] - s.mesh.positions[tri[0]]);
         outward += glm::dot(c, s.true_normals[tri[0]]) > 0.0;
       }
-      if (t == Tessellation::regular) {
-        EXPECT_EQ(outward, s.mesh.triangles.size());
-      } else {
-        EXPECT_GE(outward, 0.99 * double(s.mesh.triangles.size()));
+      EXPECT_EQ(outward, s.mesh.triangles.size());
+      // Closed and consistently oriented: every directed edge once, its reverse once (so every edge has exactly two
+      // triangles, traversing it in opposite directions). A vertex of a cube edge duplicated between two faces, or
+      // a face with the wrong orientation, breaks this.
+      std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+      for (const auto& tri : s.mesh.triangles)
+        for (int e = 0; e < 3; ++e) ++directed[{tri[e], tri[(e + 1) % 3]}];
+      std::size_t bad = 0;
+      for (const auto& [edge, count] : directed) {
+        const auto rev = directed.find({edge.second, edge.first});
+        bad += count != 1 || rev == directed.end() || rev->second != 1;
       }
+      EXPECT_EQ(bad, 0u);
+      EXPECT_EQ(directed.size(), 3 * s.mesh.triangles.size());
+      // Closed genus 0 (sphere, ellipsoid) or 1 (torus): V - E + F = 2 or 0.
+      const long euler = long(s.mesh.positions.size()) - long(directed.size() / 2) + long(s.mesh.triangles.size());
+      EXPECT_EQ(euler, torus ? 0 : 2);
       const SurfaceMesh again = make_surface(spec);
       EXPECT_EQ(again.mesh.positions, s.mesh.positions);
       EXPECT_EQ(again.mesh.triangles, s.mesh.triangles);
     }
+}
+
+TEST(NormalsComparison, CubeSphereIrregularMovesEdgeVerticesAlongTheEdge) {
+  // Irregular vs regular cube sphere, same N: the grid vertices (the first 6N² + 2, in the same order) all move
+  // except the 8 cube corners; a vertex on a cube edge (two cube coordinates ±1 on the regular mesh, i.e. two of
+  // |x|, |y|, |z| equal and largest) stays on that edge: the same two coordinates keep |q_a| = |q_b| = max.
+  const int n = 8;
+  const SurfaceMesh reg = make_surface({SurfaceKind::sphere, Tessellation::regular, n, 0.0, 5});
+  const SurfaceMesh irr = make_surface({SurfaceKind::sphere, Tessellation::irregular, n, 0.0, 5});
+  const std::size_t grid = 6 * n * n + 2;
+  ASSERT_EQ(reg.mesh.positions.size(), grid);
+  std::size_t fixed = 0, on_edge = 0;
+  for (std::size_t v = 0; v < grid; ++v) {
+    const dvec3 a = reg.mesh.positions[v], b = irr.mesh.positions[v];
+    fixed += a == b;
+    const dvec3 qa = glm::abs(a) / std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)});
+    const dvec3 qb = glm::abs(b) / std::max({std::fabs(b.x), std::fabs(b.y), std::fabs(b.z)});
+    int ones = 0;
+    for (int k = 0; k < 3; ++k) ones += std::fabs(qa[k] - 1.0) < 1e-12;
+    if (ones == 2) {
+      ++on_edge;
+      for (int k = 0; k < 3; ++k)
+        if (std::fabs(qa[k] - 1.0) < 1e-12) {
+          EXPECT_NEAR(qb[k], 1.0, 1e-12) << v;  // the vertex left neither face of its edge
+        }
+      // moved by at most 0.25 cell (pi / (2n) at most on the sphere, plus rounding)
+      EXPECT_LT(glm::length(a - b), 0.25 * M_PI / (2 * n) + 1e-12);
+    }
+  }
+  EXPECT_EQ(fixed, 8u);
+  EXPECT_EQ(on_edge, 12u * (n - 1));
 }
 
 TEST(NormalsComparison, AngularErrorAccurateNearZero) {

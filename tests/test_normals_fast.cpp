@@ -90,8 +90,9 @@ TEST(NormalsFast, CubeCornerAndIcosahedronClosedForms) {
 }
 
 TEST(NormalsFast, MaxExactOnIrregularSphereNearAndFar) {
-  // Done-when 1 and 2: every vertex of the irregular sphere lies on it, so Max is exact up to rounding: 1e-6° at
-  // offset 0 (measured ~1e-12), 1e-5° at offset 1e6 (positions rounded to ~1e-10 of cells ~0.1: ~1e-8 rad).
+  // Done-when 1 and 2: every vertex of the irregular (cube) sphere lies on it, so Max is exact up to rounding: 1e-6°
+  // at offset 0 (measured ~1e-12), 1e-5° at offset 1e6 (positions rounded to ~1e-10; cells pi/64 ~ 0.05, the
+  // shortest edges of split near-collinear triangles ~0.1 cell: ~2e-8 rad ~ 1e-6°, docs/NORMALS.md).
   // The other schemes' mean error moves by less than 1 % between offset 0 and 1e6.
   SurfaceSpec spec;
   spec.kind = SurfaceKind::sphere;

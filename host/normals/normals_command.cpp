@@ -158,7 +158,7 @@ CLI::App* add_normals_command(CLI::App& app, std::function<int()>& action) {
   sub->add_option("mesh", args->mesh, "a mesh file (no ground truth: errors against the mean of the schemes)");
   sub->add_option("--surface", args->surface, "analytic surface: sphere, torus (default), ellipsoid");
   sub->add_option("--tessellation", args->tessellation, "regular or irregular (default)");
-  sub->add_option("--resolution", args->resolution, "N: 2N x N parameter cells (default 100)");
+  sub->add_option("--resolution", args->resolution, "N: torus 2N x N parameter cells; sphere, ellipsoid N x N cells per cube face (default 100)");
   sub->add_option("--offset", args->offset, "translate the surface by (d, d, d)");
   sub->add_option("--seed", args->seed, "seed of the irregular tessellation (default 1)");
   sub->add_option("--weights", args->weights, "schemes: uniform,area,angle,max (openmesh is added unless --no-peer)");
