@@ -1,6 +1,7 @@
 /* Direct lighting of SCENE_FORMAT.md "Shading" and "Lights": for each point-like light sample, the Phong (or
    Blinn) term kd*I*k/r^2 + ks*I*spec/r^2 with k = N.l, nothing where N.l <= 0, and a shadow ray when shadows are on.
-   Used per pixel (flat, phong) and per vertex (gouraud). */
+   One light sample at a time: the scalar kernel variant (PHONGCL_PACKETS=0, for kernel experiments); production
+   renders use lighting_packet.cl. Used per pixel (flat, phong) and per vertex (gouraud). */
 
 /* smoothstep of SCENE_FORMAT.md "spot": t^2 (3 - 2t), t = clamp((x - a)/(b - a), 0, 1); a step when a == b. */
 inline float spot_factor(float cos_cutoff, float cos_inner, float c) {
