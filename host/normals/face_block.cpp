@@ -249,19 +249,30 @@ int slot(NormalWeighting w) {
 
 }  // namespace
 
-void face_block(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
-                std::size_t first, std::size_t count, FaceBlock& out) {
-  const int s = slot(w);
-  if (s < 0) return;
-  Coords c;
-  dispatch().block[s](P, T, ids, first, count, out, c);
+namespace {
+// Faces whose coordinates fell outside the vector loop's safe range (c.outside) are redone by the scalar kernel,
+// with its exact power-of-two rescaling; `store` writes face i's result into the caller's block layout.
+template <class Store>
+void redo_outside(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
+                  std::size_t first, std::size_t count, const Coords& c, Store store) {
   if (c.any_outside == 0.0) [[likely]]
     return;
   for (std::size_t i = 0; i < count; ++i) {
     if (c.outside[i] == 0.0) [[likely]]
       continue;
     const auto& t = T[ids ? ids[first + i] : first + i];
-    const FaceResult r = face_kernel(w, P[t[0]], P[t[1]], P[t[2]]);
+    store(i, face_kernel(w, P[t[0]], P[t[1]], P[t[2]]));
+  }
+}
+}  // namespace
+
+void face_block(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
+                std::size_t first, std::size_t count, FaceBlock& out) {
+  const int s = slot(w);
+  if (s < 0) return;
+  Coords c;
+  dispatch().block[s](P, T, ids, first, count, out, c);
+  redo_outside(w, P, T, ids, first, count, c, [&](std::size_t i, const FaceResult& r) {
     out.nx[i] = r.normal.x;
     out.ny[i] = r.normal.y;
     out.nz[i] = r.normal.z;
@@ -269,7 +280,7 @@ void face_block(NormalWeighting w, const dvec3* P, const std::array<std::uint32_
     out.w1[i] = r.w[1];
     out.w2[i] = r.w[2];
     out.degenerate[i] = r.degenerate ? 1.0 : 0.0;
-  }
+  });
 }
 
 void face_products(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T,
@@ -278,13 +289,7 @@ void face_products(NormalWeighting w, const dvec3* P, const std::array<std::uint
   if (s < 0) return;
   Coords c;
   dispatch().products[s](P, T, ids, first, count, out, c);
-  if (c.any_outside == 0.0) [[likely]]
-    return;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (c.outside[i] == 0.0) [[likely]]
-      continue;
-    const auto& t = T[ids ? ids[first + i] : first + i];
-    const FaceResult r = face_kernel(w, P[t[0]], P[t[1]], P[t[2]]);
+  redo_outside(w, P, T, ids, first, count, c, [&](std::size_t i, const FaceResult& r) {
     const dvec3 p0 = r.w[0] * r.normal, p1 = r.w[1] * r.normal, p2 = r.w[2] * r.normal;
     out.x0[i] = p0.x;
     out.y0[i] = p0.y;
@@ -296,7 +301,7 @@ void face_products(NormalWeighting w, const dvec3* P, const std::array<std::uint
     out.y2[i] = p2.y;
     out.z2[i] = p2.z;
     out.degenerate[i] = r.degenerate ? 1.0 : 0.0;
-  }
+  });
 }
 
 std::size_t unit_or_zero_all(dvec3* v, std::size_t n) {
