@@ -34,12 +34,13 @@ inline float3 tri_vertex(__global const float4* v, uint i) { return v[i].xyz; }
 
 /* Ray-cast every pixel: closest hit through the BVH, then the hit record of SCENE_FORMAT.md "Shading": P from the
    barycentrics, Ng, back-face flip, the shading normal (flat: Ng, phong: normalised interpolation). */
-__kernel void primary_hits(PclCamera cam, __global const PclBvhNode* nodes, __global const float4* tri_verts,
+/* Rows [row0, row0 + rows) of the image; hits are indexed from row0 (one band of the image at a time). */
+__kernel void primary_hits(PclCamera cam, uint row0, __global const PclBvhNode* nodes, __global const float4* tri_verts,
                            __global const PclTriangle* tris, __global const PclObject* objects,
                            __global const float4* vnormals, __global PclHit* hits) {
-  uint x = get_global_id(0), y = get_global_id(1);
+  uint x = get_global_id(0), y = get_global_id(1) + row0;
   if (x >= cam.width || y >= cam.height) return;
-  uint pixel = y * cam.width + x;
+  uint pixel = (y - row0) * cam.width + x; /* within the band */
   float3 eye = vload3(0, cam.eye);
   float3 d = camera_direction(cam, x, y);
   HitInfo h;
@@ -113,7 +114,7 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   shadow_counts[i] = rays;
 }
 
-/* Final colour of each pixel in rows [row0, row0 + rows): background on a miss, else ka*ambient plus the direct
+/* Final colour of each pixel in the band of rows from row0 (buffers indexed within the band): background on a miss, else ka*ambient plus the direct
    lighting (per pixel, or interpolated from the gouraud vertex results). */
 __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __global const PclTriangle* tris,
                     __global const PclObject* objects, __global const float4* vpos, __global const float4* vnormals,
@@ -123,7 +124,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
                     float4 background, __global float4* image, __global uint* shadow_counts) {
   uint x = get_global_id(0), y = get_global_id(1) + row0;
   if (x >= cam.width || y >= cam.height) return;
-  uint pixel = y * cam.width + x;
+  uint pixel = (y - row0) * cam.width + x; /* hits, image and counts hold one band */
   __global const PclHit* h = &hits[pixel];
   uint rays = 0;
   if (h->position[3] == 0.0f) {

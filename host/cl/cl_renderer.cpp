@@ -185,30 +185,29 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     // Only the light layout the kernel variant reads is uploaded (the other gets a one-element placeholder).
     cl::Buffer lights = make_buffer(ctx, s.features.packets ? std::vector<PclLight>{} : s.lights);
     cl::Buffer light_soa = make_buffer(ctx, s.features.packets ? s.light_soa : std::vector<float>{});
-    cl::Buffer hits(ctx, CL_MEM_READ_WRITE, sizeof(PclHit) * npix);
-    cl::Buffer image(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * npix);
-    cl::Buffer pixel_rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * npix);
+    // The image is rendered in bands of rows: the hit buffer, the colour buffer and the ray counts hold one band,
+    // so memory stays O(band) even at 16384 x 16384 (80 bytes of hit record per pixel would be 21 GB there).
+    const std::size_t band = round_up(std::max<std::size_t>(1, opt.band_rows), ly);
+    const std::size_t band_pixels = W * std::min(band, round_up(H, ly));
+    cl::Buffer hits(ctx, CL_MEM_READ_WRITE, sizeof(PclHit) * band_pixels);
+    cl::Buffer image(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * band_pixels);
+    cl::Buffer pixel_rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * band_pixels);
     const cl_uint light_count = static_cast<cl_uint>(s.lights.size());
     cl_float4 ambient = {{s.ambient.x, s.ambient.y, s.ambient.z, 0.0f}};
     cl_float4 background = {{s.background.x, s.background.y, s.background.z, 0.0f}};
 
     auto t_render = Clock::now();
-    // Stage 1: primary hits.
+    // Stage 1 (per band): primary hits.
     cl::Kernel primary(prog, "primary_hits");
     primary.setArg(0, sizeof(PclCamera), &s.camera);
-    primary.setArg(1, nodes);
-    primary.setArg(2, tri_verts);
-    primary.setArg(3, tris);
-    primary.setArg(4, objects);
-    primary.setArg(5, normals);
-    primary.setArg(6, hits);
-    cl::Event ev;
-    q.enqueueNDRangeKernel(primary, cl::NullRange, cl::NDRange(round_up(W, lx), round_up(H, ly)),
-                           cl::NDRange(lx, ly), nullptr, &ev);
-    ev.wait();
-    stats.stage_seconds_primary.push_back(event_seconds(ev));
+    primary.setArg(2, nodes);
+    primary.setArg(3, tri_verts);
+    primary.setArg(4, tris);
+    primary.setArg(5, objects);
+    primary.setArg(6, normals);
+    primary.setArg(7, hits);
 
-    // Stage 2: gouraud vertex lighting.
+    // Stage 2 (once): gouraud vertex lighting.
     const std::size_t ng = s.gouraud_vertices.size();
     cl::Buffer gslot = make_buffer(ctx, s.gouraud_slot);
     cl::Buffer glight(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * std::max<std::size_t>(1, 2 * ng));
@@ -243,7 +242,7 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
       for (auto v : r) shadow_rays += v;
     }
 
-    // Stage 3: shading in bands of rows.
+    // Stage 3 (per band): shading.
     cl::Kernel shade(prog, "shade");
     int a = 0;
     shade.setArg(a++, sizeof(PclCamera), &s.camera);
@@ -266,18 +265,39 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     shade.setArg(a++, background);
     shade.setArg(a++, image);
     shade.setArg(a++, pixel_rays);
-    const std::size_t band = round_up(std::max<std::size_t>(1, opt.band_rows), ly);
+
+    Image out(static_cast<int>(W), static_cast<int>(H));
+    std::uint64_t nonfinite = 0;
+    std::vector<cl_float4> pixels(band_pixels);
+    std::vector<cl_uint> rays(band_pixels);
     const bool tty = opt.progress && isatty(STDERR_FILENO);
     bool progress_shown = false;
     for (std::size_t row0 = 0; row0 < H; row0 += band) {
       throw_if_interrupted();
       const std::size_t rows = std::min(band, H - row0);
+      const cl::NDRange global(round_up(W, lx), round_up(rows, ly)), local(lx, ly);
+      primary.setArg(1, static_cast<cl_uint>(row0));
       shade.setArg(row_arg, static_cast<cl_uint>(row0));
-      cl::Event e;
-      q.enqueueNDRangeKernel(shade, cl::NullRange, cl::NDRange(round_up(W, lx), round_up(rows, ly)),
-                             cl::NDRange(lx, ly), nullptr, &e);
-      e.wait();
-      stats.stage_seconds_shade.push_back(event_seconds(e));
+      cl::Event ep, es;
+      q.enqueueNDRangeKernel(primary, cl::NullRange, global, local, nullptr, &ep);
+      q.enqueueNDRangeKernel(shade, cl::NullRange, global, local, nullptr, &es);
+      const std::size_t n = W * rows;
+      q.enqueueReadBuffer(image, CL_TRUE, 0, sizeof(cl_float4) * n, pixels.data());
+      q.enqueueReadBuffer(pixel_rays, CL_TRUE, 0, sizeof(cl_uint) * n, rays.data());
+      stats.stage_seconds_primary.push_back(event_seconds(ep));
+      stats.stage_seconds_shade.push_back(event_seconds(es));
+      for (std::size_t i = 0; i < n; ++i) {
+        shadow_rays += rays[i];
+        for (int c = 0; c < 3; ++c) {
+          float v = pixels[i].s[c];
+          // No pixel is ever NaN or infinite: count and zero them (a kernel bug or overflowing input).
+          if (!std::isfinite(v)) {
+            ++nonfinite;
+            v = 0.0f;
+          }
+          out.rgb[(row0 * W + i) * 3 + c] = v;
+        }
+      }
       if (tty && seconds_since(t_render) > 1.0) {
         std::fprintf(stderr, "\rrendering: %3d%%", static_cast<int>(100.0 * (row0 + rows) / H));
         std::fflush(stderr);
@@ -286,28 +306,9 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     }
     if (progress_shown) std::fprintf(stderr, "\r               \r");
     throw_if_interrupted();
-
-    std::vector<cl_float4> pixels(npix);
-    std::vector<cl_uint> rays(npix);
-    q.enqueueReadBuffer(image, CL_TRUE, 0, sizeof(cl_float4) * npix, pixels.data());
-    q.enqueueReadBuffer(pixel_rays, CL_TRUE, 0, sizeof(cl_uint) * npix, rays.data());
     stats.seconds.render = seconds_since(t_render);
-    for (auto v : rays) shadow_rays += v;
     stats.shadow_rays = shadow_rays;
     stats.primary_rays = npix;
-
-    Image out(static_cast<int>(W), static_cast<int>(H));
-    std::uint64_t nonfinite = 0;
-    for (std::size_t i = 0; i < npix; ++i)
-      for (int c = 0; c < 3; ++c) {
-        float v = pixels[i].s[c];
-        // No pixel is ever NaN or infinite: count and zero them (a kernel bug or overflowing input).
-        if (!std::isfinite(v)) {
-          ++nonfinite;
-          v = 0.0f;
-        }
-        out.rgb[i * 3 + c] = v;
-      }
     stats.nonfinite_pixels = nonfinite;
     return out;
   });
