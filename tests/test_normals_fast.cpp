@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <numeric>
 
 #include "mesh/mesh_io.h"
 #include "mesh/vertex_normals.h"
@@ -59,6 +60,34 @@ TEST(NormalsFast, BitIdenticalToRenderPathAndAcrossThreads) {
     EXPECT_TRUE(same_bits(one, fast(s.mesh, w, 2)));
     EXPECT_TRUE(same_bits(one, fast(s.mesh, w, 3)));
     EXPECT_TRUE(same_bits(one, fast(s.mesh, w, 1)));  // and across runs
+  }
+}
+
+TEST(NormalsFast, OneThreadBlockRunsOnShuffledVerticesAndIsolated) {
+  // The 1-thread path zeroes each sum before its first face's block and normalises it after its last (runs of
+  // VertexNormalIndex); a shuffled vertex numbering makes those runs short and scattered, and isolated vertices (at
+  // both ends) must still come out zero. Same bits as 2 threads (which zero and normalise whole ranges).
+  SurfaceSpec spec;
+  spec.kind = SurfaceKind::torus;
+  spec.resolution = 20;  // 2 * 20 * 20 cells: several blocks of 128 faces
+  const SurfaceMesh s = make_surface(spec);
+  const std::size_t nv = s.mesh.positions.size();
+  std::vector<std::uint32_t> perm(nv);
+  for (std::size_t v = 0; v < nv; ++v) perm[v] = static_cast<std::uint32_t>((v * 7919 + 13) % nv);
+  ASSERT_EQ(std::gcd<std::size_t>(7919, nv), 1u);  // a permutation
+  TriMesh m;
+  m.positions.assign(nv + 2, dvec3(5.0));
+  for (std::size_t v = 0; v < nv; ++v) m.positions[1 + perm[v]] = s.mesh.positions[v];  // 0 and nv + 1 isolated
+  for (const auto& t : s.mesh.triangles) m.triangles.push_back({1 + perm[t[0]], 1 + perm[t[1]], 1 + perm[t[2]]});
+  for (const NormalWeighting w : schemes) {
+    SCOPED_TRACE(to_string(w));
+    const std::vector<dvec3> one = fast(m, w, 1), ref = fast(s.mesh, w, 1);
+    EXPECT_TRUE(same_bits(one, fast(m, w, 2)));
+    EXPECT_EQ(one[0], dvec3(0.0));
+    EXPECT_EQ(one[nv + 1], dvec3(0.0));
+    bool same = true;
+    for (std::size_t v = 0; v < nv; ++v) same = same && std::memcmp(&one[1 + perm[v]], &ref[v], sizeof(dvec3)) == 0;
+    EXPECT_TRUE(same);  // renumbering changes no sum's operands or order
   }
 }
 

@@ -22,8 +22,43 @@ using normals_detail::unit_or_zero;
 // both threads, with the same bits. Then the thread's range is normalised. Returns the number of zero normals.
 // (Tried and measured slower: starting each sum at its vertex's first corner and normalising right after its
 // last, to save the zeroing and normalising passes: the selects and the scattered normalisation cost more.)
+// One thread: faces in plain order (no face list), each sum zeroed just before its first face's block and
+// normalised right after its last face's block (VertexNormalIndex's runs), while it is still in cache.
+std::size_t accumulate_one(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index, dvec3* sums) {
+  constexpr std::size_t B = normals_detail::face_block_size;
+  const std::size_t n = mesh.triangles.size();
+  const std::size_t blocks = index.open_offsets.size() - 1;
+  const auto* T = mesh.triangles.data();
+  const auto* P = mesh.positions.data();
+  const std::uint32_t* open = index.open_runs.data();
+  const std::uint32_t* close = index.close_runs.data();
+  std::size_t zeros = 0;
+  normals_detail::FaceProducts b;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    const std::size_t first = k * B;
+    const std::size_t count = first < n ? std::min(B, n - first) : 0;
+    normals_detail::face_products(w, P, T, nullptr, first, count, b);
+    for (std::uint32_t r = index.open_offsets[k]; r < index.open_offsets[k + 1]; ++r)
+      std::fill(sums + open[2 * r], sums + open[2 * r + 1], dvec3(0.0));
+    const auto* Tb = T + first;
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto& tri = Tb[i];
+      dvec3& s0 = sums[tri[0]];
+      s0.x += b.x0[i], s0.y += b.y0[i], s0.z += b.z0[i];
+      dvec3& s1 = sums[tri[1]];
+      s1.x += b.x1[i], s1.y += b.y1[i], s1.z += b.z1[i];
+      dvec3& s2 = sums[tri[2]];
+      s2.x += b.x2[i], s2.y += b.y2[i], s2.z += b.z2[i];
+    }
+    for (std::uint32_t r = index.close_offsets[k]; r < index.close_offsets[k + 1]; ++r)
+      zeros += normals_detail::unit_or_zero_all(sums + close[2 * r], close[2 * r + 1] - close[2 * r]);
+  }
+  return zeros;
+}
+
 std::size_t accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index, int t, dvec3* sums) {
   const bool all = index.threads == 1;
+  if (all) return accumulate_one(mesh, w, index, sums);
   const std::uint32_t* ids = all ? nullptr : index.thread_faces[t].data();
   const std::size_t n = all ? mesh.triangles.size() : index.thread_faces[t].size();
   const std::uint32_t lo = index.vertex_begin[t], hi = index.vertex_begin[t + 1];
@@ -139,7 +174,44 @@ VertexNormalIndex build_vertex_normal_index(const TriMesh& mesh, int threads) {
   const std::size_t chunk = (nv + threads - 1) / threads;
   index.vertex_begin.resize(threads + 1);
   for (int t = 0; t <= threads; ++t) index.vertex_begin[t] = static_cast<std::uint32_t>(std::min(nv, t * chunk));
-  if (threads > 1) {
+  if (threads == 1) {
+    // Each vertex's first and last face (isolated: block 0 for both), bucketed by block in increasing vertex
+    // order (counting sort) and merged into runs of consecutive vertices.
+    constexpr std::size_t B = normals_detail::face_block_size;
+    const std::size_t blocks = std::max<std::size_t>(1, (nt + B - 1) / B);
+    std::vector<std::uint32_t> first_block(nv, 0), last_block(nv, 0);
+    std::vector<std::uint8_t> seen(nv, 0);
+    for (std::size_t f = 0; f < nt; ++f)
+      for (const auto v : mesh.triangles[f]) {
+        const auto b = static_cast<std::uint32_t>(f / B);
+        if (!seen[v]) first_block[v] = b, seen[v] = 1;
+        last_block[v] = b;
+      }
+    const auto runs = [&](const std::vector<std::uint32_t>& block_of, std::vector<std::uint32_t>& offsets,
+                          std::vector<std::uint32_t>& out) {
+      std::vector<std::uint32_t> start(blocks + 1, 0);
+      for (std::size_t v = 0; v < nv; ++v) ++start[block_of[v] + 1];
+      for (std::size_t k = 0; k < blocks; ++k) start[k + 1] += start[k];
+      std::vector<std::uint32_t> order(nv), fill(start.begin(), start.end() - 1);
+      for (std::size_t v = 0; v < nv; ++v) order[fill[block_of[v]]++] = static_cast<std::uint32_t>(v);
+      offsets.assign(blocks + 1, 0);
+      out.clear();
+      for (std::size_t k = 0; k < blocks; ++k) {
+        for (std::uint32_t i = start[k]; i < start[k + 1]; ++i) {
+          const std::uint32_t v = order[i];
+          if (i > start[k] && out.back() == v) {
+            out.back() = v + 1;  // extends the current run
+          } else {
+            out.push_back(v);
+            out.push_back(v + 1);
+          }
+        }
+        offsets[k + 1] = static_cast<std::uint32_t>(out.size() / 2);
+      }
+    };
+    runs(first_block, index.open_offsets, index.open_runs);
+    runs(last_block, index.close_offsets, index.close_runs);
+  } else {
     index.thread_faces.resize(threads);
     for (std::size_t f = 0; f < nt; ++f) {
       int owners[3];

@@ -27,6 +27,13 @@ struct VertexNormalIndex {
   std::vector<std::vector<std::uint32_t>> thread_faces;  // empty when threads == 1 (all faces)
   std::vector<std::uint32_t> valence;                  // faces per vertex (0: isolated)
   std::size_t isolated = 0;                            // vertices on no face
+  // One thread only (topology too): for block k of normals_detail::face_block_size faces, the vertex runs
+  // [begin, end) whose first face lies in it ("open": zeroed just before the block's contributions are added) and
+  // those whose last face lies in it ("close": normalised right after), runs open_runs[2 i], open_runs[2 i + 1] for
+  // i in [open_offsets[k], open_offsets[k + 1]) (likewise close). The sums are then zeroed and normalised while in
+  // cache instead of in two passes over the whole array; the same operations in the same order, so the same bits.
+  // Isolated vertices open and close in block 0 (zero, counted as zero).
+  std::vector<std::uint32_t> open_offsets, open_runs, close_offsets, close_runs;
 };
 
 VertexNormalIndex build_vertex_normal_index(const TriMesh& mesh, int threads);
