@@ -41,12 +41,13 @@ std::vector<BenchVariant> parse_variants(const std::string& list) {
 std::vector<BenchRow> run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
                                        const std::vector<BenchVariant>& variants, int repeat) {
   std::vector<BenchRow> rows(variants.size());
-  std::vector<PackedScene> packed(variants.size(), scene.packed);
+  // One copy of the scene; only the kernel variant's feature switch differs between renders.
+  PackedScene packed = scene.packed;
   std::vector<Image> first_images(variants.size());
   for (std::size_t i = 0; i < variants.size(); ++i) {
     rows[i].variant = variants[i];
-    packed[i].features.packets = variants[i].packets;
-    rows[i].build_seconds = renderer.prepare(packed[i].features);
+    packed.features.packets = variants[i].packets;
+    rows[i].build_seconds = renderer.prepare(packed.features);
   }
   // Interleaved repetitions (A B A B ...) so that drift in the machine's load hits every variant alike.
   for (int rep = 0; rep < repeat; ++rep)
@@ -56,7 +57,8 @@ std::vector<BenchRow> run_kernel_bench(ClRenderer& renderer, const PreparedScene
       opt.local_x = variants[i].local_x;
       opt.local_y = variants[i].local_y;
       RenderStats st;
-      Image img = renderer.render(packed[i], opt, st);
+      packed.features.packets = variants[i].packets;
+      Image img = renderer.render(packed, opt, st);
       rows[i].render_seconds.push_back(st.seconds.render);
       rows[i].primary_rays = st.primary_rays;
       rows[i].shadow_rays = st.shadow_rays;

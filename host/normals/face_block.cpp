@@ -64,6 +64,20 @@ PHONGCL_INLINE void gather(const dvec3* P, const std::array<std::uint32_t, 3>* T
   c.any_outside = any;
 }
 
+// The weighted normals w_k * n of face i's three corners, in FaceProducts' layout.
+PHONGCL_INLINE void store_products(FaceProducts& out, std::size_t i, double w0, double w1, double w2, double nx,
+                                   double ny, double nz) {
+  out.x0[i] = w0 * nx;
+  out.y0[i] = w0 * ny;
+  out.z0[i] = w0 * nz;
+  out.x1[i] = w1 * nx;
+  out.y1[i] = w1 * ny;
+  out.z1[i] = w1 * nz;
+  out.x2[i] = w2 * nx;
+  out.y2[i] = w2 * ny;
+  out.z2[i] = w2 * nz;
+}
+
 template <NormalWeighting W>
 PHONGCL_INLINE void body_block(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
                                std::size_t first, std::size_t n, FaceBlock& out, Coords& c) {
@@ -115,15 +129,7 @@ PHONGCL_INLINE void angle_products(std::size_t n, FaceProducts& out, const Coord
     angle_weights(load_parts(i, g.t0, g.p0, g.q0, g.f0), load_parts(i, g.t1, g.p1, g.q1, g.f1), v0, v1, v2);
     const double okd = g.okd[i], nx = g.nx[i], ny = g.ny[i], nz = g.nz[i];
     const double w0 = masked_weight(v0, okd), w1 = masked_weight(v1, okd), w2 = masked_weight(v2, okd);
-    out.x0[i] = w0 * nx;
-    out.y0[i] = w0 * ny;
-    out.z0[i] = w0 * nz;
-    out.x1[i] = w1 * nx;
-    out.y1[i] = w1 * ny;
-    out.z1[i] = w1 * nz;
-    out.x2[i] = w2 * nx;
-    out.y2[i] = w2 * ny;
-    out.z2[i] = w2 * nz;
+    store_products(out, i, w0, w1, w2, nx, ny, nz);
   }
 }
 
@@ -138,15 +144,7 @@ PHONGCL_INLINE void body_products(const dvec3* P, const std::array<std::uint32_t
   for (std::size_t i = 0; i < n; ++i) {
     double nx, ny, nz, w0, w1, w2;
     const bool ok = face_core<W>(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], nx, ny, nz, w0, w1, w2);
-    out.x0[i] = w0 * nx;
-    out.y0[i] = w0 * ny;
-    out.z0[i] = w0 * nz;
-    out.x1[i] = w1 * nx;
-    out.y1[i] = w1 * ny;
-    out.z1[i] = w1 * nz;
-    out.x2[i] = w2 * nx;
-    out.y2[i] = w2 * ny;
-    out.z2[i] = w2 * nz;
+    store_products(out, i, w0, w1, w2, nx, ny, nz);
     out.degenerate[i] = ok ? 0.0 : 1.0;
   }
 }
@@ -290,16 +288,7 @@ void face_products(NormalWeighting w, const dvec3* P, const std::array<std::uint
   Coords c;
   dispatch().products[s](P, T, ids, first, count, out, c);
   redo_outside(w, P, T, ids, first, count, c, [&](std::size_t i, const FaceResult& r) {
-    const dvec3 p0 = r.w[0] * r.normal, p1 = r.w[1] * r.normal, p2 = r.w[2] * r.normal;
-    out.x0[i] = p0.x;
-    out.y0[i] = p0.y;
-    out.z0[i] = p0.z;
-    out.x1[i] = p1.x;
-    out.y1[i] = p1.y;
-    out.z1[i] = p1.z;
-    out.x2[i] = p2.x;
-    out.y2[i] = p2.y;
-    out.z2[i] = p2.z;
+    store_products(out, i, r.w[0], r.w[1], r.w[2], r.normal.x, r.normal.y, r.normal.z);
     out.degenerate[i] = r.degenerate ? 1.0 : 0.0;
   });
 }

@@ -57,10 +57,10 @@ std::size_t accumulate_one(const TriMesh& mesh, NormalWeighting w, const VertexN
 }
 
 std::size_t accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index, int t, dvec3* sums) {
-  const bool all = index.threads == 1;
-  if (all) return accumulate_one(mesh, w, index, sums);
-  const std::uint32_t* ids = all ? nullptr : index.thread_faces[t].data();
-  const std::size_t n = all ? mesh.triangles.size() : index.thread_faces[t].size();
+  if (index.threads == 1) return accumulate_one(mesh, w, index, sums);
+  // Thread t walks the faces touching its vertex range [lo, hi) in face order and adds only to its own vertices.
+  const std::uint32_t* ids = index.thread_faces[t].data();
+  const std::size_t n = index.thread_faces[t].size();
   const std::uint32_t lo = index.vertex_begin[t], hi = index.vertex_begin[t + 1];
   const auto* T = mesh.triangles.data();
   std::fill(sums + lo, sums + hi, dvec3(0.0));
@@ -68,23 +68,11 @@ std::size_t accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNorma
   for (std::size_t first = 0; first < n; first += normals_detail::face_block_size) {
     const std::size_t count = std::min(normals_detail::face_block_size, n - first);
     normals_detail::face_products(w, mesh.positions.data(), T, ids, first, count, b);
-    if (all) {
-      for (std::size_t i = 0; i < count; ++i) {
-        const auto& tri = T[first + i];
-        dvec3& s0 = sums[tri[0]];
-        s0.x += b.x0[i], s0.y += b.y0[i], s0.z += b.z0[i];
-        dvec3& s1 = sums[tri[1]];
-        s1.x += b.x1[i], s1.y += b.y1[i], s1.z += b.z1[i];
-        dvec3& s2 = sums[tri[2]];
-        s2.x += b.x2[i], s2.y += b.y2[i], s2.z += b.z2[i];
-      }
-    } else {
-      for (std::size_t i = 0; i < count; ++i) {
-        const auto& tri = T[ids[first + i]];
-        if (tri[0] >= lo && tri[0] < hi) sums[tri[0]] += dvec3(b.x0[i], b.y0[i], b.z0[i]);
-        if (tri[1] >= lo && tri[1] < hi) sums[tri[1]] += dvec3(b.x1[i], b.y1[i], b.z1[i]);
-        if (tri[2] >= lo && tri[2] < hi) sums[tri[2]] += dvec3(b.x2[i], b.y2[i], b.z2[i]);
-      }
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto& tri = T[ids[first + i]];
+      if (tri[0] >= lo && tri[0] < hi) sums[tri[0]] += dvec3(b.x0[i], b.y0[i], b.z0[i]);
+      if (tri[1] >= lo && tri[1] < hi) sums[tri[1]] += dvec3(b.x1[i], b.y1[i], b.z1[i]);
+      if (tri[2] >= lo && tri[2] < hi) sums[tri[2]] += dvec3(b.x2[i], b.y2[i], b.z2[i]);
     }
   }
   return normals_detail::unit_or_zero_all(sums + lo, hi - lo);
