@@ -49,8 +49,9 @@ std::vector<BenchRow> run_kernel_bench(ClRenderer& renderer, const PreparedScene
     packed.features.packets = variants[i].packets;
     rows[i].build_seconds = renderer.prepare(packed.features);
   }
-  // Interleaved repetitions (A B A B ...) so that drift in the machine's load hits every variant alike.
-  for (int rep = 0; rep < repeat; ++rep)
+  // Interleaved repetitions (A B A B ...) so that drift in the machine's load hits every variant alike. Round -1 is
+  // an untimed warm-up: PoCL compiles each kernel for its local size at the first launch (0.2-0.4 s).
+  for (int rep = -1; rep < repeat; ++rep)
     for (std::size_t i = 0; i < variants.size(); ++i) {
       throw_if_interrupted();
       LaunchOptions opt;
@@ -59,10 +60,13 @@ std::vector<BenchRow> run_kernel_bench(ClRenderer& renderer, const PreparedScene
       RenderStats st;
       packed.features.packets = variants[i].packets;
       Image img = renderer.render(packed, opt, st);
+      if (rep < 0) {
+        first_images[i] = std::move(img);
+        continue;
+      }
       rows[i].render_seconds.push_back(st.seconds.render);
       rows[i].primary_rays = st.primary_rays;
       rows[i].shadow_rays = st.shadow_rays;
-      if (rep == 0) first_images[i] = std::move(img);
     }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     auto s = rows[i].render_seconds;
