@@ -318,7 +318,13 @@ TEST(VertexNormals, FileNormalsOneFanPerReferencedVertex) {
   m.triangles = {{0, 1, 2}};
   m.normals = {{0, 0, 2}, {0, 0, 0}, {3, 4, 0}, {1, 0, 0}};
   const CornerNormals cn = file_normals(m);
-  EXPECT_EQ(cn.normals, (std::vector<dvec3>{{0, 0, 1}, {0, 0, 0}, {0.6, 0.8, 0}}));
+  // Normalised as v * (1 / |v|): within 1.5 ulps per component; a power-of-two length is exact, zero stays zero.
+  ASSERT_EQ(cn.normals.size(), 3u);
+  EXPECT_EQ(cn.normals[0], dvec3(0, 0, 1));
+  EXPECT_EQ(cn.normals[1], dvec3(0, 0, 0));
+  EXPECT_NEAR(cn.normals[2].x, 0.6, 2e-16);
+  EXPECT_NEAR(cn.normals[2].y, 0.8, 2e-16);
+  EXPECT_EQ(cn.normals[2].z, 0.0);
   EXPECT_EQ(cn.fan_vertex, (std::vector<std::uint32_t>{0, 1, 2}));
   EXPECT_EQ(cn.corners, (std::vector<std::array<std::uint32_t, 3>>{{0, 1, 2}}));
   m.normals.clear();

@@ -20,7 +20,7 @@ struct Coords {
   alignas(64) double e1x[face_block_size], e1y[face_block_size], e1z[face_block_size];
   alignas(64) double e2x[face_block_size], e2y[face_block_size], e2z[face_block_size];
   alignas(64) double outside[face_block_size];  // 1: outside the direct range, redone by the scalar kernel
-  double any_outside;                           // their number (0: nothing to redo)
+  unsigned any_outside;                         // 1 when there is any (0: nothing to redo)
 };
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -59,8 +59,9 @@ PHONGCL_INLINE void gather(const dvec3* P, const std::array<std::uint32_t, 3>* T
                               std::max(std::fabs(c.e2y[i]), std::fabs(c.e2z[i])));
     c.outside[i] = (m >= kernel_small && m <= kernel_large) ? 0.0 : 1.0;  // NaN: outside
   }
-  double any = 0.0;
-  for (std::size_t i = 0; i < n; ++i) any += c.outside[i];
+  // An integer OR, not a floating-point sum: that would be a serial chain of additions (no reassociation).
+  unsigned any = 0;
+  for (std::size_t i = 0; i < n; ++i) any |= c.outside[i] != 0.0;
   c.any_outside = any;
 }
 
@@ -89,47 +90,54 @@ PHONGCL_INLINE void body_block(const dvec3* P, const std::array<std::uint32_t, 3
   }
 }
 
-// The angle weighting's staged loop (see face_geometry): geometry, then both corners' atan arguments, then the
-// weights and products.
+// The angle weighting's staged loop (see face_cross): cross products, dot products and atan folds; then the first
+// shared division, the unit normals and the rationals; then the second division, the weights and the products.
 struct AngleStages {
-  alignas(64) double nx[face_block_size], ny[face_block_size], nz[face_block_size], len[face_block_size];
-  alignas(64) double okd[face_block_size], d0[face_block_size], d1[face_block_size];
-  alignas(64) double t0[face_block_size], p0[face_block_size], q0[face_block_size], f0[face_block_size];
-  alignas(64) double t1[face_block_size], p1[face_block_size], q1[face_block_size], f1[face_block_size];
+  alignas(64) double cx[face_block_size], cy[face_block_size], cz[face_block_size], len[face_block_size];
+  alignas(64) double okd[face_block_size];
+  alignas(64) double num0[face_block_size], den0[face_block_size], f0[face_block_size];
+  alignas(64) double num1[face_block_size], den1[face_block_size], f1[face_block_size];
+  alignas(64) double t0[face_block_size], p0[face_block_size], q0[face_block_size];
+  alignas(64) double t1[face_block_size], p1[face_block_size], q1[face_block_size];
 };
 
-PHONGCL_INLINE void store_parts(const AtanParts& a, std::size_t i, double* t, double* p, double* q, double* f) {
-  t[i] = a.t;
-  p[i] = a.p;
-  q[i] = a.q;
+PHONGCL_INLINE void store_fold(const AtanFold& a, std::size_t i, double* num, double* den, double* f) {
+  num[i] = a.num;
+  den[i] = a.den;
   f[i] = (a.reduce ? 1.0 : 0.0) + (a.swap ? 2.0 : 0.0) + (a.negative ? 4.0 : 0.0);
 }
-PHONGCL_INLINE AtanParts load_parts(std::size_t i, const double* t, const double* p, const double* q,
-                                    const double* f) {
+PHONGCL_INLINE AtanFold load_fold(std::size_t i, const double* num, const double* den, const double* f) {
   const double code = f[i];
   const double neg = code >= 4.0 ? 1.0 : 0.0, rest = code - 4.0 * neg, sw = rest >= 2.0 ? 1.0 : 0.0;
-  return AtanParts{t[i], p[i], q[i], rest - 2.0 * sw != 0.0, sw != 0.0, neg != 0.0};
+  return AtanFold{num[i], den[i], rest - 2.0 * sw != 0.0, sw != 0.0, neg != 0.0};
 }
 
 PHONGCL_INLINE void angle_products(std::size_t n, FaceProducts& out, const Coords& c) {
   AngleStages g;
   for (std::size_t i = 0; i < n; ++i) {
-    double a2, b2;
-    const bool ok = face_geometry(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], g.nx[i], g.ny[i],
-                                  g.nz[i], g.len[i], g.okd[i], a2, b2);
+    double a2, b2, d0, d1;
+    const bool ok = face_cross(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], g.cx[i], g.cy[i],
+                               g.cz[i], g.len[i], g.okd[i], a2, b2);
     out.degenerate[i] = ok ? 0.0 : 1.0;
-    angle_dots(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], g.d0[i], g.d1[i]);
+    angle_dots(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], d0, d1);
+    store_fold(atan_fold(g.len[i], d0), i, g.num0, g.den0, g.f0);
+    store_fold(atan_fold(g.len[i], d1), i, g.num1, g.den1, g.f1);
   }
   for (std::size_t i = 0; i < n; ++i) {
-    store_parts(atan_parts(g.len[i], g.d0[i]), i, g.t0, g.p0, g.q0, g.f0);
-    store_parts(atan_parts(g.len[i], g.d1[i]), i, g.t1, g.p1, g.q1, g.f1);
+    double inv;
+    angle_divide(g.len[i], load_fold(i, g.num0, g.den0, g.f0), load_fold(i, g.num1, g.den1, g.f1), inv, g.t0[i],
+                 g.t1[i]);
+    face_unit(g.cx[i], g.cy[i], g.cz[i], inv, g.okd[i], g.cx[i], g.cy[i], g.cz[i]);  // now the unit normal
+    atan_rational(g.t0[i], g.p0[i], g.q0[i]);
+    atan_rational(g.t1[i], g.p1[i], g.q1[i]);
   }
   for (std::size_t i = 0; i < n; ++i) {
     double v0, v1, v2;
-    angle_weights(load_parts(i, g.t0, g.p0, g.q0, g.f0), load_parts(i, g.t1, g.p1, g.q1, g.f1), v0, v1, v2);
-    const double okd = g.okd[i], nx = g.nx[i], ny = g.ny[i], nz = g.nz[i];
+    angle_weights(load_fold(i, g.num0, g.den0, g.f0), g.t0[i], g.p0[i], g.q0[i], load_fold(i, g.num1, g.den1, g.f1),
+                  g.t1[i], g.p1[i], g.q1[i], v0, v1, v2);
+    const double okd = g.okd[i];
     const double w0 = masked_weight(v0, okd), w1 = masked_weight(v1, okd), w2 = masked_weight(v2, okd);
-    store_products(out, i, w0, w1, w2, nx, ny, nz);
+    store_products(out, i, w0, w1, w2, g.cx[i], g.cy[i], g.cz[i]);
   }
 }
 
@@ -149,10 +157,8 @@ PHONGCL_INLINE void body_products(const dvec3* P, const std::array<std::uint32_t
   }
 }
 
-// v / sqrt(v . v) where the largest component is in [2^-500, 2^500] (unit_or_zero's direct branch, same
-// operations); the others are flagged and left for the scalar unit_or_zero.
-// v / sqrt(v . v) where the largest component is in [2^-500, 2^500] (unit_or_zero's direct branch, same
-// operations); the others are divided by 1 (unchanged) and flagged for the scalar unit_or_zero. Through
+// v * (1 / sqrt(v . v)) where the largest component is in [2^-500, 2^500] (unit_or_zero's direct branch, same
+// operations); the others are multiplied by 1 (unchanged) and flagged for the scalar unit_or_zero. Through
 // structure-of-arrays copies, which the vectoriser turns into permutes.
 PHONGCL_INLINE void body_unit(double* v, std::size_t n, double* flag) {
   alignas(64) double x[face_block_size], y[face_block_size], z[face_block_size];
@@ -165,10 +171,10 @@ PHONGCL_INLINE void body_unit(double* v, std::size_t n, double* flag) {
     const double m = std::max(std::max(std::fabs(x[i]), std::fabs(y[i])), std::fabs(z[i]));
     const bool direct = m >= 0x1p-500 && m <= 0x1p500;
     const double s = std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
-    const double d = direct ? s : 1.0;
-    x[i] = x[i] / d;
-    y[i] = y[i] / d;
-    z[i] = z[i] / d;
+    const double inv = 1.0 / (direct ? s : 1.0);
+    x[i] = x[i] * inv;
+    y[i] = y[i] * inv;
+    z[i] = z[i] * inv;
     flag[i] = direct ? 0.0 : 1.0;
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -253,7 +259,7 @@ namespace {
 template <class Store>
 void redo_outside(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
                   std::size_t first, std::size_t count, const Coords& c, Store store) {
-  if (c.any_outside == 0.0) [[likely]]
+  if (c.any_outside == 0) [[likely]]
     return;
   for (std::size_t i = 0; i < count; ++i) {
     if (c.outside[i] == 0.0) [[likely]]
@@ -304,7 +310,7 @@ std::size_t unit_or_zero_all(dvec3* v, std::size_t n) {
     for (std::size_t i = 0; i < count; ++i) {
       if (flag[i] == 0.0) [[likely]]
         continue;
-      v[first + i] = unit_or_zero(v[first + i]);  // x / 1 left it unchanged
+      v[first + i] = unit_or_zero(v[first + i]);  // x * 1 left it unchanged
       zeros += v[first + i] == dvec3(0.0);
     }
   }

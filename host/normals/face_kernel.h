@@ -29,36 +29,40 @@ inline constexpr double degenerate_ratio_sq = 1e-24;
 // approximation on |t| <= 0.66, relative error about 1e-16) after folding into [0, 1] by swapping y and |x|. Written
 // without branches (selects only) so that the face loop vectorises; libm's atan2 with its unpredictable branches
 // made the angle weighting four times slower than the uniform one. The result is within a few ulps of atan2.
-// Split in two halves (atan_parts: the folded argument and the rational's p and q; atan_finish: from p / q to the
-// angle) so that the face kernel can share one division between the three corners' p / q (face_core).
-struct AtanParts {
-  double t, p, q;
+// In three steps so that the face kernel can share its divisions between corners (angle_divide, angle_weights):
+// atan_fold gives the folded argument t = num / den, atan_rational the rational's p and q at t, atan_finish the
+// angle from t and p / q.
+struct AtanFold {
+  double num, den;  // den >= y > 0
   bool reduce, swap, negative;
 };
-[[gnu::always_inline]] inline AtanParts atan_parts(double y, double x) {
+[[gnu::always_inline]] inline AtanFold atan_fold(double y, double x) {
   // Every operation runs unconditionally and is then selected: a conditional floating-point operation "could trap"
   // (GCC's default -ftrapping-math) and would stop the if-conversion that the vectoriser needs.
-  AtanParts a;
+  AtanFold a;
   const double ax = std::fabs(x);
   a.swap = y > ax;
   const double lo = a.swap ? ax : y, hi = a.swap ? y : ax;
-  // a = lo / hi in [0, 1]; above 0.66 use atan(a) = pi/4 + atan((lo - hi) / (lo + hi)).
+  // t = lo / hi in [0, 1]; above 0.66 use atan(t) = pi/4 + atan((lo - hi) / (lo + hi)).
   const double hi66 = 0.66 * hi, diff = lo - hi, sum = lo + hi;
   a.reduce = lo > hi66;
-  a.t = (a.reduce ? diff : lo) / (a.reduce ? sum : hi);
-  const double z = a.t * a.t;
-  a.p = z * ((((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
-              1.228866684490136173410e2) * z - 6.485021904942025371773e1);
-  // q >= 194.55 (z >= 0) and < 460 (z <= 0.66^2): a product of three q never over- or underflows.
-  a.q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
-         4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+  a.num = a.reduce ? diff : lo;
+  a.den = a.reduce ? sum : hi;
   a.negative = x < 0.0;
   return a;
 }
-[[gnu::always_inline]] inline double atan_finish(const AtanParts& a, double p_over_q) {
+[[gnu::always_inline]] inline void atan_rational(double t, double& p, double& q) {
+  const double z = t * t;
+  p = z * ((((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z - 7.500855792314704667340e1) * z -
+            1.228866684490136173410e2) * z - 6.485021904942025371773e1);
+  // q >= 194.55 (z >= 0) and < 460 (z <= 0.66^2): a product of three q never over- or underflows.
+  q = ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z + 4.328810604912902668951e2) * z +
+       4.853903996359136964868e2) * z + 1.945506571482613964425e2;
+}
+[[gnu::always_inline]] inline double atan_finish(const AtanFold& a, double t, double p_over_q) {
   constexpr double pi = 3.14159265358979323846, pi_2 = 1.57079632679489661923, pi_4 = 0.78539816339744830962;
   constexpr double morebits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
-  const double a0 = a.t + a.t * p_over_q;
+  const double a0 = t + t * p_over_q;
   const double a1 = a0 + (a.reduce ? pi_4 + 0.5 * morebits : 0.0);
   const double a1s = (pi_2 - a1) + morebits;  // atan(y/|x|) = pi/2 - atan(|x|/y)
   const double a2 = a.swap ? a1s : a1;
@@ -66,8 +70,11 @@ struct AtanParts {
   return a.negative ? a2n : a2;
 }
 inline double corner_angle(double y, double x) {
-  const AtanParts a = atan_parts(y, x);
-  return atan_finish(a, a.p / a.q);
+  const AtanFold a = atan_fold(y, x);
+  const double t = a.num / a.den;
+  double p, q;
+  atan_rational(t, p, q);
+  return atan_finish(a, t, p / q);
 }
 
 struct FaceResult {
@@ -76,31 +83,31 @@ struct FaceResult {
   bool degenerate = true;
 };
 
-// The per-face arithmetic on edges e1 = p1 - p0, e2 = p2 - p0 in the direct range: straight-line code with selects
-// only, inlined into the vectorised block loop (face_block) and into the scalar paths, so every path gives the same
-// bits (always inlined: a call in the block loop would stop its vectorisation). Returns false when the face is
-// degenerate (normal and weights then 0).
-// face_core in stages (the block loop of the angle weighting runs them as separate loops, which keeps the
-// out-of-order core busy across faces instead of waiting on one face's chain of divisions; same operations, same
-// bits). Geometry: unit normal (or +-0), |c| (1 for a degenerate face), okd = 1 or 0; returns ok.
-[[gnu::always_inline]] inline bool face_geometry(double e1x, double e1y, double e1z, double e2x, double e2y,
-                                                 double e2z, double& nx, double& ny, double& nz, double& len,
-                                                 double& okd, double& a2, double& b2) {
-  const double cx = e1y * e2z - e1z * e2y, cy = e1z * e2x - e1x * e2z, cz = e1x * e2y - e1y * e2x;
+// face_core (below) in stages: the block loop of the angle weighting runs them as separate loops, which keeps the
+// out-of-order core busy across faces instead of waiting on one face's chain of divisions (same operations, same
+// bits). face_cross: c = e1 x e2, len = |c| (1 for a degenerate face), okd = 1 or 0, |e1|², |e2|²; returns ok.
+[[gnu::always_inline]] inline bool face_cross(double e1x, double e1y, double e1z, double e2x, double e2y, double e2z,
+                                              double& cx, double& cy, double& cz, double& len, double& okd,
+                                              double& a2, double& b2) {
+  cx = e1y * e2z - e1z * e2y;
+  cy = e1z * e2x - e1x * e2z;
+  cz = e1x * e2y - e1y * e2x;
   const double cc = cx * cx + cy * cy + cz * cz;
   a2 = e1x * e1x + e1y * e1y + e1z * e1z;
   b2 = e2x * e2x + e2y * e2y + e2z * e2z;
   const bool ok = (cc > degenerate_ratio_sq * a2 * b2) & (cc <= 1.7976931348623157e308);  // NaN and inf fail
   okd = ok ? 1.0 : 0.0;
   len = std::sqrt(cc * okd + (1.0 - okd));  // cc, or 1 for a degenerate face (cc is finite here)
-  const double inv = 1.0 / len;
-  // Masks by multiplication, not selects: GCC sinks a selected operand's computation into a branch, and a
-  // conditional division "could trap" (-ftrapping-math), which stops the vectoriser. A degenerate face's normal is
-  // then +-0 (compares equal to zero everywhere).
+  return ok;
+}
+// The unit normal c * inv (inv = 1 / |c|), masked by multiplication, not selects: GCC sinks a selected operand's
+// computation into a branch, and a conditional division "could trap" (-ftrapping-math), which stops the vectoriser.
+// A degenerate face's normal is then +-0 (compares equal to zero everywhere).
+[[gnu::always_inline]] inline void face_unit(double cx, double cy, double cz, double inv, double okd, double& nx,
+                                             double& ny, double& nz) {
   nx = cx * inv * okd;
   ny = cy * inv * okd;
   nz = cz * inv * okd;
-  return ok;
 }
 
 // The dot products of the angle weighting's corners 0 and 1 (|e1 x e2| is the same 2 * area at every corner;
@@ -112,16 +119,32 @@ struct FaceResult {
   d1 = -(e1x * e3x + e1y * e3y + e1z * e3z);
 }
 
-// Corners 0 and 1 through the atan, their rationals p_k / q_k sharing one division (q_k in [194, 460], so the
+// The angle weighting's first division, shared by 1 / |c| and the folded atan arguments of corners 0 and 1:
+// r = 1 / (len den0 den1), inv = den0 den1 r, t_k = num_k den_j len r. Each result is within 3 ulps (it moves a
+// unit normal's length, not its direction, and an angle by about 1 ulp). In range: len >= 2^-240 for a face that
+// is not degenerate (edges >= 2^-100, |c| > 1e-12 |e1| |e2|) and 1 otherwise, den_k >= len, len <= 2^202 and
+// den_k <= 2^203, so the product lies in [2^-720, 2^608].
+[[gnu::always_inline]] inline void angle_divide(double len, const AtanFold& f0, const AtanFold& f1, double& inv,
+                                                double& t0, double& t1) {
+  const double dd = f0.den * f1.den;
+  const double r = 1.0 / (len * dd);
+  const double lr = len * r;
+  inv = dd * r;
+  t0 = f0.num * (f1.den * lr);
+  t1 = f1.num * (f0.den * lr);
+}
+
+// Corners 0 and 1 through the atan, their rationals p_k / q_k sharing the second division (q_k in [194, 460], so the
 // product is safe; each quotient is then within 2 ulps, which moves an angle by about 1 ulp); corner 2 as
-// pi - v0 - v1 (the angles of a triangle sum to pi): 3 divisions per face instead of 6. Its absolute error is a few
-// ulps of pi (< 1e-15 rad), negligible against the about 2 pi of weight around a vertex; clamped at 0 for a needle
-// whose third angle is below that.
-[[gnu::always_inline]] inline void angle_weights(const AtanParts& a0, const AtanParts& a1, double& v0, double& v1,
-                                                 double& v2) {
-  const double s = 1.0 / (a0.q * a1.q);
-  v0 = atan_finish(a0, a0.p * (a1.q * s));
-  v1 = atan_finish(a1, a1.p * (a0.q * s));
+// pi - v0 - v1 (the angles of a triangle sum to pi): 2 divisions per face (with angle_divide) instead of 6. Its
+// absolute error is a few ulps of pi (< 1e-15 rad), negligible against the about 2 pi of weight around a vertex;
+// clamped at 0 for a needle whose third angle is below that.
+[[gnu::always_inline]] inline void angle_weights(const AtanFold& f0, double t0, double p0, double q0,
+                                                 const AtanFold& f1, double t1, double p1, double q1, double& v0,
+                                                 double& v1, double& v2) {
+  const double s = 1.0 / (q0 * q1);
+  v0 = atan_finish(f0, t0, p0 * (q1 * s));
+  v1 = atan_finish(f1, t1, p1 * (q0 * s));
   constexpr double pi_hi = 3.14159265358979311600e+00, pi_lo = 1.22464679914735317723e-16;  // pi = hi + lo
   const double rest = ((pi_hi - v0) - v1) + pi_lo;
   v2 = rest > 0.0 ? rest : 0.0;
@@ -141,15 +164,23 @@ template <NormalWeighting W>
 [[gnu::always_inline]] inline bool face_core(double e1x, double e1y, double e1z, double e2x, double e2y, double e2z,
                                              double& nx, double& ny, double& nz, double& w0, double& w1,
                                              double& w2) {
-  double len, okd, a2, b2;
-  const bool ok = face_geometry(e1x, e1y, e1z, e2x, e2y, e2z, nx, ny, nz, len, okd, a2, b2);
+  double cx, cy, cz, len, okd, a2, b2;
+  const bool ok = face_cross(e1x, e1y, e1z, e2x, e2y, e2z, cx, cy, cz, len, okd, a2, b2);
   double v0 = 1.0, v1 = 1.0, v2 = 1.0;
+  if constexpr (W == NormalWeighting::angle) {
+    double d0, d1, inv, t0, t1, p0, q0, p1, q1;
+    angle_dots(e1x, e1y, e1z, e2x, e2y, e2z, d0, d1);
+    const AtanFold f0 = atan_fold(len, d0), f1 = atan_fold(len, d1);
+    angle_divide(len, f0, f1, inv, t0, t1);
+    face_unit(cx, cy, cz, inv, okd, nx, ny, nz);
+    atan_rational(t0, p0, q0);
+    atan_rational(t1, p1, q1);
+    angle_weights(f0, t0, p0, q0, f1, t1, p1, q1, v0, v1, v2);
+  } else {
+    face_unit(cx, cy, cz, 1.0 / len, okd, nx, ny, nz);
+  }
   if constexpr (W == NormalWeighting::area) {
     v0 = v1 = v2 = len;
-  } else if constexpr (W == NormalWeighting::angle) {
-    double d0, d1;
-    angle_dots(e1x, e1y, e1z, e2x, e2y, e2z, d0, d1);
-    angle_weights(atan_parts(len, d0), atan_parts(len, d1), v0, v1, v2);
   } else if constexpr (W == NormalWeighting::max) {
     // |e1 x e2| / (|a|² |b|²) with the corner's two edges (Max 1999), one division for all three corners.
     const double e3x = e2x - e1x, e3y = e2y - e1y, e3z = e2z - e1z;
@@ -236,18 +267,18 @@ void face_products(NormalWeighting w, const dvec3* positions, const std::array<s
 std::size_t unit_or_zero_all(dvec3* v, std::size_t n);
 
 // normalize() that never makes NaN: zero (or non-finite) gives exactly zero; tiny or huge sums are scaled by an
-// exact power of two first so the squared length cannot under- or overflow. (0, 0, w) gives exactly (0, 0, 1).
+// exact power of two first so the squared length cannot under- or overflow. v * (1 / |v|): one division instead of
+// three (the division unit bounds the batched loop), each component within 1.5 ulps of v_i / |v|.
 inline dvec3 unit_or_zero(const dvec3& v) {
   const double m = std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
   if (!(m > 0.0) || !std::isfinite(m)) return dvec3(0.0);
-  // v / |v| (correctly rounded per component: (3, 4, 0) gives exactly (0.6, 0.8, 0)); the batched
-  // unit_or_zero_all does the same operations, so every path keeps the same bits.
+  // The batched unit_or_zero_all does the same operations, so every path keeps the same bits.
   if (m >= 0x1p-500 && m <= 0x1p500) [[likely]]
-    return v / std::sqrt(glm::dot(v, v));
+    return v * (1.0 / std::sqrt(glm::dot(v, v)));
   int k = 0;
   std::frexp(m, &k);
   const dvec3 s(std::ldexp(v.x, -k), std::ldexp(v.y, -k), std::ldexp(v.z, -k));
-  return s / std::sqrt(glm::dot(s, s));
+  return s * (1.0 / std::sqrt(glm::dot(s, s)));
 }
 
 }  // namespace phongcl::normals_detail
