@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 
 #include "mesh/mesh_io.h"
@@ -89,6 +91,63 @@ TEST(NormalsFast, OneThreadBlockRunsOnShuffledVerticesAndIsolated) {
     for (std::size_t v = 0; v < nv; ++v) same = same && std::memcmp(&one[1 + perm[v]], &ref[v], sizeof(dvec3)) == 0;
     EXPECT_TRUE(same);  // renumbering changes no sum's operands or order
   }
+}
+
+TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
+  // The face loops are compiled for AVX-512, AVX2 and baseline x86-64 (no FMA, fp-contract off); each clone the CPU
+  // runs must give the baseline's bits, for every scheme, on the fast path (face products, batched normalisation)
+  // and the render path (face blocks): an irregular torus, an irregular sphere at 1e6, and faces outside the direct
+  // range (edges of 1e-40 and 1e40, redone by the scalar kernel, and a non-finite one) among ordinary ones.
+  SurfaceSpec torus;
+  torus.kind = SurfaceKind::torus;
+  torus.resolution = 24;
+  SurfaceSpec sphere;
+  sphere.kind = SurfaceKind::sphere;
+  sphere.resolution = 12;
+  sphere.offset = 1e6;
+  TriMesh odd = make_surface(torus).mesh;
+  const std::size_t base = odd.positions.size();
+  for (const double scale : {1e-40, 1e40}) {
+    const auto v = static_cast<std::uint32_t>(odd.positions.size());
+    odd.positions.insert(odd.positions.end(), {{0, 0, 0}, {scale, 0, 0}, {0, scale, 0}, {scale, scale, scale}});
+    odd.triangles.insert(odd.triangles.begin() + 5, {{v, v + 1, v + 2}, {v + 1, v + 3, v + 2}});
+  }
+  odd.positions.push_back({std::numeric_limits<double>::infinity(), 0, 0});
+  odd.triangles.push_back({0, 1, static_cast<std::uint32_t>(odd.positions.size() - 1)});
+  ASSERT_GT(odd.positions.size(), base);
+  const TriMesh meshes[] = {make_surface(torus).mesh, make_surface(sphere).mesh, odd};
+  using normals_detail::VectorIsa;
+  struct Result {
+    std::vector<dvec3> fast, render;
+  };
+  const auto run = [&](const TriMesh& m, NormalWeighting w) {
+    return Result{fast(m, w), compute_vertex_normals(m, w, 180.0).normals};
+  };
+  ASSERT_TRUE(normals_detail::select_vector_isa(VectorIsa::baseline));
+  std::vector<Result> expected;
+  for (const TriMesh& m : meshes)
+    for (const NormalWeighting w : schemes) expected.push_back(run(m, w));
+  int clones = 0;
+  for (const VectorIsa isa : {VectorIsa::avx2, VectorIsa::avx512}) {
+    if (!normals_detail::select_vector_isa(isa)) continue;
+    ++clones;
+    SCOPED_TRACE(normals_detail::active_vector_isa());
+    std::size_t k = 0;
+    for (const TriMesh& m : meshes)
+      for (const NormalWeighting w : schemes) {
+        SCOPED_TRACE(to_string(w));
+        const Result r = run(m, w);
+        EXPECT_TRUE(same_bits(r.fast, expected[k].fast));
+        EXPECT_TRUE(same_bits(r.render, expected[k].render));
+        ++k;
+      }
+  }
+  ASSERT_TRUE(normals_detail::select_vector_isa(VectorIsa::best));
+#if defined(__x86_64__)
+  // Any x86-64 CPU of the last decade has AVX2; one without it cannot check the claim, and says so.
+  if (clones == 0) GTEST_SKIP() << "this CPU runs only the baseline clone: nothing to compare";
+#endif
+  std::printf("compared %d vector clone(s) with the baseline, now %s\n", clones, normals_detail::active_vector_isa());
 }
 
 TEST(NormalsFast, CubeCornerAndIcosahedronClosedForms) {

@@ -194,7 +194,7 @@ std::string format_table(const ComparisonResult& r) {
   std::ostringstream o;
   o << r.surface << " (" << r.tessellation << "): " << r.vertices << " vertices, " << r.triangles << " triangles, "
     << r.isolated << " isolated vertices (no normal), crease angle " << r.crease_angle << ", " << r.threads
-    << " thread(s)\n";
+    << " thread(s), " << normals_detail::active_vector_isa() << " face loops\n";
   if (r.crease_angle < 180.0)
     o << "creases found: " << r.crease_edges << " edges, vertices split: " << r.vertices_split << ", " << r.slots
       << " fans compared\n";

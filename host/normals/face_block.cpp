@@ -9,6 +9,7 @@
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("no-trapping-math", "fp-contract=off")
 #endif
+#include <atomic>
 #include <cmath>
 
 #include "normals/face_kernel.h"
@@ -225,19 +226,40 @@ struct Dispatch {
         unit_##SUFFIX                                                                                             \
   }
 
-// Chosen once: the widest clone the CPU runs. Every clone gives the same bits (no FMA, IEEE operations).
-const Dispatch& dispatch() {
-  static const Dispatch d = [] {
+const Dispatch base_table = PHONGCL_TABLE(base);
 #if PHONGCL_X86_CLONES
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-        __builtin_cpu_supports("avx512dq"))
-      return PHONGCL_TABLE(v512);
-    if (__builtin_cpu_supports("avx2")) return PHONGCL_TABLE(v256);
+const Dispatch v512_table = PHONGCL_TABLE(v512), v256_table = PHONGCL_TABLE(v256);
 #endif
-    return PHONGCL_TABLE(base);
-  }();
-  return d;
+
+// The table of a clone, or null when this CPU (or build) cannot run it; best: the widest it runs.
+const Dispatch* table_for(VectorIsa isa) {
+#if PHONGCL_X86_CLONES
+  __builtin_cpu_init();
+  const bool has512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                      __builtin_cpu_supports("avx512dq");
+  const bool has256 = __builtin_cpu_supports("avx2");
+  switch (isa) {
+    case VectorIsa::best: return has512 ? &v512_table : has256 ? &v256_table : &base_table;
+    case VectorIsa::avx512: return has512 ? &v512_table : nullptr;
+    case VectorIsa::avx2: return has256 ? &v256_table : nullptr;
+    case VectorIsa::baseline: return &base_table;
+  }
+  return nullptr;
+#else
+  return isa == VectorIsa::best || isa == VectorIsa::baseline ? &base_table : nullptr;
+#endif
+}
+
+// Chosen once: the widest clone the CPU runs (select_vector_isa may change it). Every clone gives the same bits
+// (no FMA, IEEE operations).
+std::atomic<const Dispatch*> active{nullptr};
+const Dispatch& dispatch() {
+  const Dispatch* d = active.load(std::memory_order_acquire);
+  if (!d) [[unlikely]] {
+    d = table_for(VectorIsa::best);
+    active.store(d, std::memory_order_release);
+  }
+  return *d;
 }
 
 int slot(NormalWeighting w) {
@@ -297,6 +319,22 @@ void face_products(NormalWeighting w, const dvec3* P, const std::array<std::uint
     store_products(out, i, r.w[0], r.w[1], r.w[2], r.normal.x, r.normal.y, r.normal.z);
     out.degenerate[i] = r.degenerate ? 1.0 : 0.0;
   });
+}
+
+bool select_vector_isa(VectorIsa isa) {
+  const Dispatch* d = table_for(isa);
+  if (!d) return false;
+  active.store(d, std::memory_order_release);
+  return true;
+}
+
+const char* active_vector_isa() {
+  const Dispatch* d = &dispatch();
+#if PHONGCL_X86_CLONES
+  if (d == &v512_table) return "avx512";
+  if (d == &v256_table) return "avx2";
+#endif
+  return d == &base_table ? "baseline" : "?";
 }
 
 std::size_t unit_or_zero_all(dvec3* v, std::size_t n) {

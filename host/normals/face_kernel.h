@@ -263,6 +263,13 @@ struct FaceProducts {
 void face_products(NormalWeighting w, const dvec3* positions, const std::array<std::uint32_t, 3>* triangles,
                    const std::uint32_t* face_ids, std::size_t first, std::size_t count, FaceProducts& out);
 
+// The instruction-set clones of the block loops above and below (face_block.cpp). By default the widest one the CPU
+// runs (best); select_vector_isa switches every later call to another (tests compare their bits; do not call it
+// while normals are being computed) and returns false, changing nothing, when the CPU or the build lacks it.
+enum class VectorIsa { best, avx512, avx2, baseline };
+bool select_vector_isa(VectorIsa isa);
+const char* active_vector_isa();  // "avx512", "avx2" or "baseline"
+
 // unit_or_zero (below) on v[0, n), in place, vectorised: the same bits. Returns how many results are zero.
 std::size_t unit_or_zero_all(dvec3* v, std::size_t n);
 

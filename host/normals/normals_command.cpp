@@ -16,6 +16,7 @@
 #include "image/image_io.h"
 #include "mesh/mesh_io.h"
 #include "normals/comparison.h"
+#include "normals/face_kernel.h"
 #include "render/prepared_scene.h"
 #include "render/stats_json.h"
 #include "scene/scene_reader.h"
@@ -25,7 +26,7 @@ namespace {
 
 struct NormalsArgs {
   std::string mesh, surface = "torus", tessellation = "irregular", weights = "uniform,area,angle,max", csv;
-  std::string render, output = "normals_sheet.png", platform, device;
+  std::string render, output = "normals_sheet.png", platform, device, isa = "best";
   int resolution = 100, threads = 1, repeat = 3, levels = 5, verify_threads = 0, width = 0, height = 0;
   double offset = 0.0, crease_angle = 180.0, diff_scale = 10.0;
   unsigned long long seed = 1;
@@ -100,6 +101,14 @@ int run_normals(const NormalsArgs& a, bool crease_given) {
   if (!(a.crease_angle >= 0.0 && a.crease_angle <= 180.0)) throw UsageError("--crease-angle: expected 0 ... 180");
   if (!std::isfinite(a.offset) || std::fabs(a.offset) > 1e15) throw UsageError("--offset: expected |d| <= 1e15");
   if (!(a.diff_scale > 0.0)) throw UsageError("--diff-scale: expected > 0");
+  const std::pair<const char*, normals_detail::VectorIsa> isas[] = {{"best", normals_detail::VectorIsa::best},
+                                                                     {"avx512", normals_detail::VectorIsa::avx512},
+                                                                     {"avx2", normals_detail::VectorIsa::avx2},
+                                                                     {"baseline", normals_detail::VectorIsa::baseline}};
+  const auto isa = std::find_if(std::begin(isas), std::end(isas), [&](const auto& p) { return a.isa == p.first; });
+  if (isa == std::end(isas)) throw UsageError("--isa: expected best, avx512, avx2 or baseline, got '" + a.isa + "'");
+  if (!normals_detail::select_vector_isa(isa->second))
+    throw UsageError("--isa " + a.isa + ": this CPU (or build) cannot run it");
   ComparisonOptions opt;
   opt.schemes = parse_scheme_list(a.weights);
   if (!a.no_peer && std::find(opt.schemes.begin(), opt.schemes.end(), "openmesh") == opt.schemes.end())
@@ -167,6 +176,7 @@ CLI::App* add_normals_command(CLI::App& app, std::function<int()>& action) {
   sub->add_option("--csv", args->csv, "write the table as CSV");
   sub->add_option("--threads", args->threads, "threads for phongcl's schemes (default 1)");
   sub->add_option("--verify-threads", args->verify_threads, "also run with this many threads and compare the bits");
+  sub->add_option("--isa", args->isa, "vector clone of the face loops: best (default), avx512, avx2, baseline");
   sub->add_option("--repeat", args->repeat, "timed runs per scheme, median reported (default 3)");
   sub->add_flag("--convergence", args->convergence, "run a resolution ladder and fit the order per scheme");
   sub->add_option("--levels", args->levels, "levels of the ladder (default 5: 4 halvings)");
