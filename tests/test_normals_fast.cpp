@@ -93,6 +93,29 @@ TEST(NormalsFast, OneThreadBlockRunsOnShuffledVerticesAndIsolated) {
   }
 }
 
+TEST(NormalsFast, OneThreadScatterPlanOnHighValenceFans) {
+  // The one-thread scatter plan sums up to 4 corners of a vertex per entry: a fan of 300 triangles around one
+  // centre (all consecutive, so the centre has 128 corners in each full block, across 3 blocks) and a second fan
+  // of 7 triangles (entries of 4 + 3 within one block) on a wavy rim must give the render path's bits, for every
+  // scheme, like 2 threads (which add one corner at a time).
+  TriMesh m;
+  for (const auto& [centre, count] : {std::pair{dvec3(0.0), 300}, std::pair{dvec3(5, 0, 0.3), 7}}) {
+    const auto c = static_cast<std::uint32_t>(m.positions.size());
+    m.positions.push_back(centre);
+    for (int i = 0; i <= count; ++i) {
+      const double a = 2.0 * 3.14159265358979323846 * i / (count + 1);
+      m.positions.push_back(centre + dvec3(std::cos(a), std::sin(a), 0.2 * std::sin(5.0 * a)));
+    }
+    for (int i = 0; i < count; ++i) m.triangles.push_back({c, c + 1 + i, c + 2 + i});
+  }
+  for (const NormalWeighting w : schemes) {
+    SCOPED_TRACE(to_string(w));
+    const std::vector<dvec3> one = fast(m, w, 1);
+    EXPECT_TRUE(same_bits(one, compute_vertex_normals(m, w, 180.0).normals));
+    EXPECT_TRUE(same_bits(one, fast(m, w, 2)));
+  }
+}
+
 TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
   // The face loops are compiled for AVX-512, AVX2 and baseline x86-64 (no FMA, fp-contract off); each clone the CPU
   // runs must give the baseline's bits, for every scheme, on the fast path (face products, batched normalisation)

@@ -69,15 +69,15 @@ PHONGCL_INLINE void gather(const dvec3* P, const std::array<std::uint32_t, 3>* T
 // The weighted normals w_k * n of face i's three corners, in FaceProducts' layout.
 PHONGCL_INLINE void store_products(FaceProducts& out, std::size_t i, double w0, double w1, double w2, double nx,
                                    double ny, double nz) {
-  out.x0[i] = w0 * nx;
-  out.y0[i] = w0 * ny;
-  out.z0[i] = w0 * nz;
-  out.x1[i] = w1 * nx;
-  out.y1[i] = w1 * ny;
-  out.z1[i] = w1 * nz;
-  out.x2[i] = w2 * nx;
-  out.y2[i] = w2 * ny;
-  out.z2[i] = w2 * nz;
+  out.at(0, 0, i) = w0 * nx;
+  out.at(0, 1, i) = w0 * ny;
+  out.at(0, 2, i) = w0 * nz;
+  out.at(1, 0, i) = w1 * nx;
+  out.at(1, 1, i) = w1 * ny;
+  out.at(1, 2, i) = w1 * nz;
+  out.at(2, 0, i) = w2 * nx;
+  out.at(2, 1, i) = w2 * ny;
+  out.at(2, 2, i) = w2 * nz;
 }
 
 template <NormalWeighting W>

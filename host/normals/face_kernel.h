@@ -255,10 +255,12 @@ void face_block(NormalWeighting w, const dvec3* positions, const std::array<std:
 // The same faces as corner contributions w_k * n_f (component-wise, so the same bits as weight * face_normal in
 // the render path's sums): what the fast path adds into its vertex sums, computed in the vectorised loop.
 struct FaceProducts {
-  alignas(64) double x0[face_block_size], y0[face_block_size], z0[face_block_size];
-  alignas(64) double x1[face_block_size], y1[face_block_size], z1[face_block_size];
-  alignas(64) double x2[face_block_size], y2[face_block_size], z2[face_block_size];
+  // Component c (0: x, 1: y, 2: z) of corner k's w_k * n for face i is v[(3 k + c) * face_block_size + i]; the
+  // scatter plan of the fast path (normals/fast_normals.h) addresses corners by that flat "corner code" 3 k B + i.
+  alignas(64) double v[9 * face_block_size];
   alignas(64) double degenerate[face_block_size];  // 1 or 0
+  double& at(int k, int c, std::size_t i) { return v[(3 * k + c) * face_block_size + i]; }
+  double at(int k, int c, std::size_t i) const { return v[(3 * k + c) * face_block_size + i]; }
 };
 void face_products(NormalWeighting w, const dvec3* positions, const std::array<std::uint32_t, 3>* triangles,
                    const std::uint32_t* face_ids, std::size_t first, std::size_t count, FaceProducts& out);

@@ -20,36 +20,56 @@ using normals_detail::unit_or_zero;
 // there is no test. With one thread every face; with more, only this thread's faces (those touching its vertex
 // range, in increasing order), each adding only to its own vertices; a face on a range boundary is computed by
 // both threads, with the same bits. Then the thread's range is normalised. Returns the number of zero normals.
-// (Tried and measured slower: starting each sum at its vertex's first corner and normalising right after its
-// last, to save the zeroing and normalising passes: the selects and the scattered normalisation cost more.)
-// One thread: faces in plain order (no face list), each sum zeroed just before its first face's block and
-// normalised right after its last face's block (VertexNormalIndex's runs), while it is still in cache.
+
+// One class of the scatter plan (VertexNormalIndex): n entries of C corners each, summed in registers. An opening
+// entry starts from +0 + c (not c: +0 + -0 is +0, as when adding to a zeroed sum).
+template <int C, bool Open>
+[[gnu::always_inline]] inline void plan_class(const double* products, dvec3* sums, const std::uint32_t*& vertex,
+                                              const std::uint16_t*& corner, unsigned n) {
+  constexpr std::size_t B = normals_detail::face_block_size;
+  for (unsigned e = 0; e < n; ++e) {
+    dvec3& s = sums[vertex[e]];
+    double x = Open ? 0.0 : s.x, y = Open ? 0.0 : s.y, z = Open ? 0.0 : s.z;
+    for (int j = 0; j < C; ++j) {
+      const unsigned c = corner[j];
+      x += products[c];
+      y += products[c + B];
+      z += products[c + 2 * B];
+    }
+    corner += C;
+    s = dvec3(x, y, z);
+  }
+  vertex += n;
+}
+
+// One thread: faces in plain order (no face list), the block's products added by the scatter plan, each sum
+// normalised right after its last face's block (VertexNormalIndex), while it is still in cache.
 std::size_t accumulate_one(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index, dvec3* sums) {
   constexpr std::size_t B = normals_detail::face_block_size;
   const std::size_t n = mesh.triangles.size();
-  const std::size_t blocks = index.open_offsets.size() - 1;
+  const std::size_t blocks = index.close_offsets.size() - 1;
   const auto* T = mesh.triangles.data();
   const auto* P = mesh.positions.data();
-  const std::uint32_t* open = index.open_runs.data();
   const std::uint32_t* close = index.close_runs.data();
+  const std::uint32_t* vertex = index.plan_vertex.data();
+  const std::uint16_t* corner = index.plan_corner.data();
+  for (std::size_t r = 0; r < index.isolated_runs.size(); r += 2)
+    std::fill(sums + index.isolated_runs[r], sums + index.isolated_runs[r + 1], dvec3(0.0));
   std::size_t zeros = 0;
   normals_detail::FaceProducts b;
   for (std::size_t k = 0; k < blocks; ++k) {
     const std::size_t first = k * B;
     const std::size_t count = first < n ? std::min(B, n - first) : 0;
     normals_detail::face_products(w, P, T, nullptr, first, count, b);
-    for (std::uint32_t r = index.open_offsets[k]; r < index.open_offsets[k + 1]; ++r)
-      std::fill(sums + open[2 * r], sums + open[2 * r + 1], dvec3(0.0));
-    const auto* Tb = T + first;
-    for (std::size_t i = 0; i < count; ++i) {
-      const auto& tri = Tb[i];
-      dvec3& s0 = sums[tri[0]];
-      s0.x += b.x0[i], s0.y += b.y0[i], s0.z += b.z0[i];
-      dvec3& s1 = sums[tri[1]];
-      s1.x += b.x1[i], s1.y += b.y1[i], s1.z += b.z1[i];
-      dvec3& s2 = sums[tri[2]];
-      s2.x += b.x2[i], s2.y += b.y2[i], s2.z += b.z2[i];
-    }
+    const std::uint16_t* cls = &index.plan_class[VertexNormalIndex::plan_classes * k];
+    plan_class<4, true>(b.v, sums, vertex, corner, cls[0]);
+    plan_class<3, true>(b.v, sums, vertex, corner, cls[1]);
+    plan_class<2, true>(b.v, sums, vertex, corner, cls[2]);
+    plan_class<1, true>(b.v, sums, vertex, corner, cls[3]);
+    plan_class<4, false>(b.v, sums, vertex, corner, cls[4]);
+    plan_class<3, false>(b.v, sums, vertex, corner, cls[5]);
+    plan_class<2, false>(b.v, sums, vertex, corner, cls[6]);
+    plan_class<1, false>(b.v, sums, vertex, corner, cls[7]);
     for (std::uint32_t r = index.close_offsets[k]; r < index.close_offsets[k + 1]; ++r)
       zeros += normals_detail::unit_or_zero_all(sums + close[2 * r], close[2 * r + 1] - close[2 * r]);
   }
@@ -70,9 +90,9 @@ std::size_t accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNorma
     normals_detail::face_products(w, mesh.positions.data(), T, ids, first, count, b);
     for (std::size_t i = 0; i < count; ++i) {
       const auto& tri = T[ids[first + i]];
-      if (tri[0] >= lo && tri[0] < hi) sums[tri[0]] += dvec3(b.x0[i], b.y0[i], b.z0[i]);
-      if (tri[1] >= lo && tri[1] < hi) sums[tri[1]] += dvec3(b.x1[i], b.y1[i], b.z1[i]);
-      if (tri[2] >= lo && tri[2] < hi) sums[tri[2]] += dvec3(b.x2[i], b.y2[i], b.z2[i]);
+      if (tri[0] >= lo && tri[0] < hi) sums[tri[0]] += dvec3(b.at(0, 0, i), b.at(0, 1, i), b.at(0, 2, i));
+      if (tri[1] >= lo && tri[1] < hi) sums[tri[1]] += dvec3(b.at(1, 0, i), b.at(1, 1, i), b.at(1, 2, i));
+      if (tri[2] >= lo && tri[2] < hi) sums[tri[2]] += dvec3(b.at(2, 0, i), b.at(2, 1, i), b.at(2, 2, i));
     }
   }
   return normals_detail::unit_or_zero_all(sums + lo, hi - lo);
@@ -163,42 +183,91 @@ VertexNormalIndex build_vertex_normal_index(const TriMesh& mesh, int threads) {
   index.vertex_begin.resize(threads + 1);
   for (int t = 0; t <= threads; ++t) index.vertex_begin[t] = static_cast<std::uint32_t>(std::min(nv, t * chunk));
   if (threads == 1) {
-    // Each vertex's first and last face (isolated: block 0 for both), bucketed by block in increasing vertex
-    // order (counting sort) and merged into runs of consecutive vertices.
     constexpr std::size_t B = normals_detail::face_block_size;
+    constexpr int C = VertexNormalIndex::plan_max_corners;
     const std::size_t blocks = std::max<std::size_t>(1, (nt + B - 1) / B);
-    std::vector<std::uint32_t> first_block(nv, 0), last_block(nv, 0);
-    std::vector<std::uint8_t> seen(nv, 0);
+    // Each vertex's last block (isolated: block 0), bucketed by block in increasing vertex order (counting sort)
+    // and merged into runs of consecutive vertices.
+    std::vector<std::uint32_t> last_block(nv, 0);
     for (std::size_t f = 0; f < nt; ++f)
-      for (const auto v : mesh.triangles[f]) {
-        const auto b = static_cast<std::uint32_t>(f / B);
-        if (!seen[v]) first_block[v] = b, seen[v] = 1;
-        last_block[v] = b;
-      }
-    const auto runs = [&](const std::vector<std::uint32_t>& block_of, std::vector<std::uint32_t>& offsets,
-                          std::vector<std::uint32_t>& out) {
+      for (const auto v : mesh.triangles[f]) last_block[v] = static_cast<std::uint32_t>(f / B);
+    {
       std::vector<std::uint32_t> start(blocks + 1, 0);
-      for (std::size_t v = 0; v < nv; ++v) ++start[block_of[v] + 1];
+      for (std::size_t v = 0; v < nv; ++v) ++start[last_block[v] + 1];
       for (std::size_t k = 0; k < blocks; ++k) start[k + 1] += start[k];
       std::vector<std::uint32_t> order(nv), fill(start.begin(), start.end() - 1);
-      for (std::size_t v = 0; v < nv; ++v) order[fill[block_of[v]]++] = static_cast<std::uint32_t>(v);
-      offsets.assign(blocks + 1, 0);
-      out.clear();
+      for (std::size_t v = 0; v < nv; ++v) order[fill[last_block[v]]++] = static_cast<std::uint32_t>(v);
+      index.close_offsets.assign(blocks + 1, 0);
       for (std::size_t k = 0; k < blocks; ++k) {
         for (std::uint32_t i = start[k]; i < start[k + 1]; ++i) {
           const std::uint32_t v = order[i];
-          if (i > start[k] && out.back() == v) {
-            out.back() = v + 1;  // extends the current run
+          if (i > start[k] && index.close_runs.back() == v) {
+            index.close_runs.back() = v + 1;  // extends the current run
           } else {
-            out.push_back(v);
-            out.push_back(v + 1);
+            index.close_runs.push_back(v);
+            index.close_runs.push_back(v + 1);
           }
         }
-        offsets[k + 1] = static_cast<std::uint32_t>(out.size() / 2);
+        index.close_offsets[k + 1] = static_cast<std::uint32_t>(index.close_runs.size() / 2);
       }
-    };
-    runs(first_block, index.open_offsets, index.open_runs);
-    runs(last_block, index.close_offsets, index.close_runs);
+    }
+    for (std::size_t v = 0; v < nv; ++v)
+      if (index.valence[v] == 0) {
+        if (!index.isolated_runs.empty() && index.isolated_runs.back() == v) {
+          ++index.isolated_runs.back();
+        } else {
+          index.isolated_runs.push_back(static_cast<std::uint32_t>(v));
+          index.isolated_runs.push_back(static_cast<std::uint32_t>(v + 1));
+        }
+      }
+    // The scatter plan, block by block: the block's vertices in order of first corner, their corner codes in face
+    // order, cut into entries of at most C corners and emitted class by class.
+    index.plan_class.assign(VertexNormalIndex::plan_classes * blocks, 0);
+    index.plan_corner.reserve(3 * nt);
+    std::vector<std::uint32_t> slot(nv, UINT32_MAX), verts, offset;
+    std::vector<std::uint16_t> codes;
+    std::vector<std::uint8_t> opened(nv, 0);
+    std::vector<std::uint32_t> bucket[VertexNormalIndex::plan_classes];  // (vertex, first code index, count)
+    for (std::size_t k = 0; k < blocks; ++k) {
+      const std::size_t first = k * B, count = first < nt ? std::min(B, nt - first) : 0;
+      verts.clear();
+      offset.assign(1, 0);
+      for (std::size_t i = 0; i < count; ++i)
+        for (const auto v : mesh.triangles[first + i])
+          if (slot[v] == UINT32_MAX) {
+            slot[v] = static_cast<std::uint32_t>(verts.size());
+            verts.push_back(v);
+            offset.push_back(0);
+          }
+      for (std::size_t i = 0; i < count; ++i)
+        for (const auto v : mesh.triangles[first + i]) ++offset[slot[v] + 1];
+      for (std::size_t j = 0; j < verts.size(); ++j) offset[j + 1] += offset[j];
+      codes.assign(3 * count, 0);
+      std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+      for (std::size_t i = 0; i < count; ++i)
+        for (int c = 0; c < 3; ++c)
+          codes[fill[slot[mesh.triangles[first + i][c]]]++] = static_cast<std::uint16_t>(3 * c * B + i);
+      for (auto& b : bucket) b.clear();
+      for (std::size_t j = 0; j < verts.size(); ++j) {
+        const std::uint32_t v = verts[j];
+        for (std::uint32_t at = offset[j]; at < offset[j + 1]; at += C) {
+          const std::uint32_t n = std::min<std::uint32_t>(C, offset[j + 1] - at);
+          const int cls = (opened[v] ? C : 0) + (C - static_cast<int>(n));
+          opened[v] = 1;
+          bucket[cls].insert(bucket[cls].end(), {v, at, n});
+        }
+        slot[v] = UINT32_MAX;
+      }
+      for (int cls = 0; cls < VertexNormalIndex::plan_classes; ++cls) {
+        const auto& e = bucket[cls];
+        index.plan_class[VertexNormalIndex::plan_classes * k + cls] = static_cast<std::uint16_t>(e.size() / 3);
+        for (std::size_t r = 0; r < e.size(); r += 3) {
+          index.plan_vertex.push_back(e[r]);
+          index.plan_corner.insert(index.plan_corner.end(), codes.begin() + e[r + 1],
+                                   codes.begin() + e[r + 1] + e[r + 2]);
+        }
+      }
+    }
   } else {
     index.thread_faces.resize(threads);
     for (std::size_t f = 0; f < nt; ++f) {

@@ -27,13 +27,21 @@ struct VertexNormalIndex {
   std::vector<std::vector<std::uint32_t>> thread_faces;  // empty when threads == 1 (all faces)
   std::vector<std::uint32_t> valence;                  // faces per vertex (0: isolated)
   std::size_t isolated = 0;                            // vertices on no face
-  // One thread only (topology too): for block k of normals_detail::face_block_size faces, the vertex runs
-  // [begin, end) whose first face lies in it ("open": zeroed just before the block's contributions are added) and
-  // those whose last face lies in it ("close": normalised right after), runs open_runs[2 i], open_runs[2 i + 1] for
-  // i in [open_offsets[k], open_offsets[k + 1]) (likewise close). The sums are then zeroed and normalised while in
-  // cache instead of in two passes over the whole array; the same operations in the same order, so the same bits.
-  // Isolated vertices open and close in block 0 (zero, counted as zero).
-  std::vector<std::uint32_t> open_offsets, open_runs, close_offsets, close_runs;
+  // One thread only (topology too; docs/NORMALS.md "Speed"), for block k of normals_detail::face_block_size faces:
+  // - The scatter plan. Each vertex with corners in the block gets entries of up to 4 of its corners, in face order:
+  //   plan_vertex[e] and, per corner, its code 3 k' B + i into the block's FaceProducts (plan_corner). The entries
+  //   come in 8 classes, plan_class[8 k + c] entries each: "opening" (the vertex's first face is in this block: its
+  //   sum starts from +0) with 4, 3, 2, 1 corners, then "continuing" (adds to the stored sum) with 4, 3, 2, 1; a
+  //   vertex with more than 4 corners in a block has one entry per 4, in order. An entry sums its corners in
+  //   registers: the same additions in the same order as adding one corner at a time to memory (so the same bits),
+  //   without the store-to-load chains of consecutive faces sharing a vertex, and with fixed trip counts per class.
+  // - close_runs: vertex runs [close_runs[2 i], close_runs[2 i + 1]) for i in [close_offsets[k],
+  //   close_offsets[k + 1]) whose last face lies in the block, normalised right after it (still in cache).
+  // Isolated vertices (isolated_runs, zeroed first) close in block 0.
+  static constexpr int plan_classes = 8, plan_max_corners = 4;
+  std::vector<std::uint32_t> plan_vertex;
+  std::vector<std::uint16_t> plan_corner, plan_class;
+  std::vector<std::uint32_t> close_offsets, close_runs, isolated_runs;
 };
 
 VertexNormalIndex build_vertex_normal_index(const TriMesh& mesh, int threads);
