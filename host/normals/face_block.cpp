@@ -96,23 +96,31 @@ PHONGCL_INLINE void body_block(const dvec3* P, const std::array<std::uint32_t, 3
 struct AngleStages {
   alignas(64) double cx[face_block_size], cy[face_block_size], cz[face_block_size], len[face_block_size];
   alignas(64) double okd[face_block_size];
-  alignas(64) double num0[face_block_size], den0[face_block_size], f0[face_block_size];
-  alignas(64) double num1[face_block_size], den1[face_block_size], f1[face_block_size];
+  alignas(64) double num0[face_block_size], den0[face_block_size], off0[face_block_size], sw0[face_block_size];
+  alignas(64) double neg0[face_block_size];
+  alignas(64) double num1[face_block_size], den1[face_block_size], off1[face_block_size], sw1[face_block_size];
+  alignas(64) double neg1[face_block_size];
   alignas(64) double t0[face_block_size], p0[face_block_size], q0[face_block_size];
   alignas(64) double t1[face_block_size], p1[face_block_size], q1[face_block_size];
 };
 
-PHONGCL_INLINE void store_fold(const AtanFold& a, std::size_t i, double* num, double* den, double* f) {
+// A fold through the stage arrays (its flags as doubles 1 or 0: the loops stay in one lane width).
+PHONGCL_INLINE void store_fold(const AtanFold& a, std::size_t i, double* num, double* den, double* off, double* sw,
+                               double* neg) {
   num[i] = a.num;
   den[i] = a.den;
-  f[i] = (a.reduce ? 1.0 : 0.0) + (a.swap ? 2.0 : 0.0) + (a.negative ? 4.0 : 0.0);
+  off[i] = a.offset;
+  sw[i] = a.swap ? 1.0 : 0.0;
+  neg[i] = a.negative ? 1.0 : 0.0;
 }
-PHONGCL_INLINE AtanFold load_fold(std::size_t i, const double* num, const double* den, const double* f) {
-  const double code = f[i];
-  const double neg = code >= 4.0 ? 1.0 : 0.0, rest = code - 4.0 * neg, sw = rest >= 2.0 ? 1.0 : 0.0;
-  return AtanFold{num[i], den[i], rest - 2.0 * sw != 0.0, sw != 0.0, neg != 0.0};
+PHONGCL_INLINE AtanFold load_fold(std::size_t i, const double* num, const double* den, const double* off,
+                                  const double* sw, const double* neg) {
+  return AtanFold{num[i], den[i], off[i], sw[i] != 0.0, neg[i] != 0.0};
 }
 
+// The angle weights are finite (in [0, pi]) for every face, degenerate ones included (|c| is taken as 1 there), and
+// a degenerate face's normal is already +-0: w * n is then +-0 with or without masked_weight's * 0, so the products
+// skip it (the same bits as store_products(masked_weight(v, okd), ...)).
 PHONGCL_INLINE void angle_products(std::size_t n, FaceProducts& out, const Coords& c) {
   AngleStages g;
   for (std::size_t i = 0; i < n; ++i) {
@@ -121,24 +129,22 @@ PHONGCL_INLINE void angle_products(std::size_t n, FaceProducts& out, const Coord
                                g.cz[i], g.len[i], g.okd[i], a2, b2);
     out.degenerate[i] = ok ? 0.0 : 1.0;
     angle_dots(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], d0, d1);
-    store_fold(atan_fold(g.len[i], d0), i, g.num0, g.den0, g.f0);
-    store_fold(atan_fold(g.len[i], d1), i, g.num1, g.den1, g.f1);
+    store_fold(atan_fold(g.len[i], d0), i, g.num0, g.den0, g.off0, g.sw0, g.neg0);
+    store_fold(atan_fold(g.len[i], d1), i, g.num1, g.den1, g.off1, g.sw1, g.neg1);
   }
   for (std::size_t i = 0; i < n; ++i) {
     double inv;
-    angle_divide(g.len[i], load_fold(i, g.num0, g.den0, g.f0), load_fold(i, g.num1, g.den1, g.f1), inv, g.t0[i],
-                 g.t1[i]);
+    angle_divide(g.len[i], load_fold(i, g.num0, g.den0, g.off0, g.sw0, g.neg0),
+                 load_fold(i, g.num1, g.den1, g.off1, g.sw1, g.neg1), inv, g.t0[i], g.t1[i]);
     face_unit(g.cx[i], g.cy[i], g.cz[i], inv, g.okd[i], g.cx[i], g.cy[i], g.cz[i]);  // now the unit normal
     atan_rational(g.t0[i], g.p0[i], g.q0[i]);
     atan_rational(g.t1[i], g.p1[i], g.q1[i]);
   }
   for (std::size_t i = 0; i < n; ++i) {
     double v0, v1, v2;
-    angle_weights(load_fold(i, g.num0, g.den0, g.f0), g.t0[i], g.p0[i], g.q0[i], load_fold(i, g.num1, g.den1, g.f1),
-                  g.t1[i], g.p1[i], g.q1[i], v0, v1, v2);
-    const double okd = g.okd[i];
-    const double w0 = masked_weight(v0, okd), w1 = masked_weight(v1, okd), w2 = masked_weight(v2, okd);
-    store_products(out, i, w0, w1, w2, g.cx[i], g.cy[i], g.cz[i]);
+    angle_weights(load_fold(i, g.num0, g.den0, g.off0, g.sw0, g.neg0), g.t0[i], g.p0[i], g.q0[i],
+                  load_fold(i, g.num1, g.den1, g.off1, g.sw1, g.neg1), g.t1[i], g.p1[i], g.q1[i], v0, v1, v2);
+    store_products(out, i, v0, v1, v2, g.cx[i], g.cy[i], g.cz[i]);
   }
 }
 

@@ -34,7 +34,8 @@ inline constexpr double degenerate_ratio_sq = 1e-24;
 // angle from t and p / q.
 struct AtanFold {
   double num, den;  // den >= y > 0
-  bool reduce, swap, negative;
+  double offset;    // pi/4 when the argument was reduced (see below), else 0
+  bool swap, negative;
 };
 [[gnu::always_inline]] inline AtanFold atan_fold(double y, double x) {
   // Every operation runs unconditionally and is then selected: a conditional floating-point operation "could trap"
@@ -45,9 +46,10 @@ struct AtanFold {
   const double lo = a.swap ? ax : y, hi = a.swap ? y : ax;
   // t = lo / hi in [0, 1]; above 0.66 use atan(t) = pi/4 + atan((lo - hi) / (lo + hi)).
   const double hi66 = 0.66 * hi, diff = lo - hi, sum = lo + hi;
-  a.reduce = lo > hi66;
-  a.num = a.reduce ? diff : lo;
-  a.den = a.reduce ? sum : hi;
+  const bool reduce = lo > hi66;
+  a.num = reduce ? diff : lo;
+  a.den = reduce ? sum : hi;
+  a.offset = reduce ? 0.78539816339744830962 + 0.5 * 6.123233995736765886130e-17 : 0.0;  // pi/4 + its low bits
   a.negative = x < 0.0;
   return a;
 }
@@ -60,10 +62,10 @@ struct AtanFold {
        4.853903996359136964868e2) * z + 1.945506571482613964425e2;
 }
 [[gnu::always_inline]] inline double atan_finish(const AtanFold& a, double t, double p_over_q) {
-  constexpr double pi = 3.14159265358979323846, pi_2 = 1.57079632679489661923, pi_4 = 0.78539816339744830962;
+  constexpr double pi = 3.14159265358979323846, pi_2 = 1.57079632679489661923;
   constexpr double morebits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
   const double a0 = t + t * p_over_q;
-  const double a1 = a0 + (a.reduce ? pi_4 + 0.5 * morebits : 0.0);
+  const double a1 = a0 + a.offset;
   const double a1s = (pi_2 - a1) + morebits;  // atan(y/|x|) = pi/2 - atan(|x|/y)
   const double a2 = a.swap ? a1s : a1;
   const double a2n = (pi - a2) + 2.0 * morebits;
