@@ -101,14 +101,26 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
   const bool never_split = crease_angle >= 180.0;
   DisjointSets sets(never_split ? 0 : 3 * nt);
   if (!never_split) {
-    // Edge (a, b) of triangle f starts at corner 3f + k. Key: the sorted vertex pair; value: the corner.
+    // Edge (a, b) of triangle f starts at corner 3f + k. Key: the sorted vertex pair; value: the corner. Ordered by
+    // (key, corner): bucketed by the smaller vertex (a counting sort, stable, so each bucket is in corner order), then
+    // each bucket (about 3 edges) by its larger vertex with a stable insertion sort. Linear, where sorting the 3T
+    // pairs was 60 % of a crease run.
     std::vector<std::pair<std::uint64_t, std::uint32_t>> edges(3 * nt);
-    for (std::size_t f = 0; f < nt; ++f)
-      for (std::size_t k = 0; k < 3; ++k) {
-        const std::uint64_t a = T[f][k], b = T[f][(k + 1) % 3];
-        edges[3 * f + k] = {a < b ? (a << 32 | b) : (b << 32 | a), static_cast<std::uint32_t>(3 * f + k)};
+    {
+      std::vector<std::uint32_t> bucket(nv + 1, 0);
+      for (std::size_t c = 0; c < 3 * nt; ++c)
+        ++bucket[std::min(T[c / 3][c % 3], T[c / 3][(c % 3 + 1) % 3]) + 1];
+      for (std::size_t v = 0; v < nv; ++v) bucket[v + 1] += bucket[v];
+      std::vector<std::uint32_t> fill(bucket.begin(), bucket.end() - 1);
+      for (std::size_t c = 0; c < 3 * nt; ++c) {
+        const std::uint64_t a = T[c / 3][c % 3], b = T[c / 3][(c % 3 + 1) % 3];
+        edges[fill[std::min(a, b)]++] = {a < b ? (a << 32 | b) : (b << 32 | a), static_cast<std::uint32_t>(c)};
       }
-    std::sort(edges.begin(), edges.end());
+      for (std::size_t v = 0; v < nv; ++v)
+        for (std::uint32_t i = bucket[v] + 1; i < bucket[v + 1]; ++i)
+          for (std::uint32_t j = i; j > bucket[v] && edges[j].first < edges[j - 1].first; --j)
+            std::swap(edges[j], edges[j - 1]);
+    }
     for (std::size_t i = 0; i < edges.size();) {
       std::size_t j = i + 1;
       while (j < edges.size() && edges[j].first == edges[i].first) ++j;
