@@ -14,13 +14,6 @@ namespace {
 using glm::dvec3;
 using normals_detail::unit_or_zero;
 
-// Sums in face order (blocks of face_block_size): the same additions, in the same order, as compute_vertex_normals'
-// fan sums (the contributions w_k * n_f come from the vectorised face loop, the same products as there). A
-// degenerate face adds +-0 (its normal and weights are 0), which changes no bit of a sum that starts at +0, so
-// there is no test. With one thread every face; with more, only this thread's faces (those touching its vertex
-// range, in increasing order), each adding only to its own vertices; a face on a range boundary is computed by
-// both threads, with the same bits. Then the thread's range is normalised. Returns the number of zero normals.
-
 // One class of the scatter plan (VertexNormalIndex): n entries of C corners each, summed in registers. An opening
 // entry starts from +0 + c (not c: +0 + -0 is +0, as when adding to a zeroed sum).
 template <int C, bool Open>
@@ -76,6 +69,12 @@ std::size_t accumulate_one(const TriMesh& mesh, NormalWeighting w, const VertexN
   return zeros;
 }
 
+// Sums in face order (blocks of face_block_size): the same additions, in the same order, as compute_vertex_normals'
+// fan sums (the contributions w_k * n_f come from the vectorised face loop, the same products as there). A
+// degenerate face adds +-0 (its normal and weights are 0), which changes no bit of a sum that starts at +0, so
+// there is no test. With one thread every face; with more, only this thread's faces (those touching its vertex
+// range, in increasing order), each adding only to its own vertices; a face on a range boundary is computed by
+// both threads, with the same bits. Then the thread's range is normalised. Returns the number of zero normals.
 std::size_t accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNormalIndex& index, int t, dvec3* sums) {
   if (index.threads == 1) return accumulate_one(mesh, w, index, sums);
   // Thread t walks the faces touching its vertex range [lo, hi) in face order and adds only to its own vertices.
