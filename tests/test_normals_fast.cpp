@@ -166,10 +166,9 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
       }
   }
   ASSERT_TRUE(normals_detail::select_vector_isa(VectorIsa::best));
-#if defined(__x86_64__)
-  // Any x86-64 CPU of the last decade has AVX2; one without it cannot check the claim, and says so.
+  // Any x86-64 CPU of the last decade has AVX2; a CPU (or build) without a vector clone cannot check the claim,
+  // and says so.
   if (clones == 0) GTEST_SKIP() << "this CPU runs only the baseline clone: nothing to compare";
-#endif
   std::printf("compared %d vector clone(s) with the baseline, now %s\n", clones, normals_detail::active_vector_isa());
 }
 

@@ -102,9 +102,8 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
   DisjointSets sets(never_split ? 0 : 3 * nt);
   if (!never_split) {
     // Edge (a, b) of triangle f starts at corner 3f + k. Key: the sorted vertex pair; value: the corner. Ordered by
-    // (key, corner): bucketed by the smaller vertex (a counting sort, stable, so each bucket is in corner order), then
-    // each bucket (about 3 edges) by its larger vertex with a stable insertion sort. Linear, where sorting the 3T
-    // pairs was 60 % of a crease run.
+    // (key, corner): bucketed by the smaller vertex (a counting sort), then each bucket (about 3 edges) sorted on its
+    // own, which is much cheaper than sorting the 3T pairs at once (that was half of a crease run).
     std::vector<std::pair<std::uint64_t, std::uint32_t>> edges(3 * nt);
     {
       std::vector<std::uint32_t> bucket(nv + 1, 0);
@@ -116,10 +115,7 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
         const std::uint64_t a = T[c / 3][c % 3], b = T[c / 3][(c % 3 + 1) % 3];
         edges[fill[std::min(a, b)]++] = {a < b ? (a << 32 | b) : (b << 32 | a), static_cast<std::uint32_t>(c)};
       }
-      for (std::size_t v = 0; v < nv; ++v)
-        for (std::uint32_t i = bucket[v] + 1; i < bucket[v + 1]; ++i)
-          for (std::uint32_t j = i; j > bucket[v] && edges[j].first < edges[j - 1].first; --j)
-            std::swap(edges[j], edges[j - 1]);
+      for (std::size_t v = 0; v < nv; ++v) std::sort(edges.begin() + bucket[v], edges.begin() + bucket[v + 1]);
     }
     for (std::size_t i = 0; i < edges.size();) {
       std::size_t j = i + 1;

@@ -32,6 +32,9 @@ inline constexpr double degenerate_ratio_sq = 1e-24;
 // In three steps so that the face kernel can share its divisions between corners (angle_divide, angle_weights):
 // atan_fold gives the folded argument t = num / den, atan_rational the rational's p and q at t, atan_finish the
 // angle from t and p / q.
+// Cephes' constants: pi/2 in double and the low bits it misses.
+inline constexpr double atan_pi_2 = 1.57079632679489661923, atan_morebits = 6.123233995736765886130e-17;
+static_assert(0.5 * atan_pi_2 == 0.78539816339744830962, "halving is exact: double(pi/2) / 2 is double(pi/4)");
 struct AtanFold {
   double num, den;  // den >= y > 0
   double offset;    // pi/4 when the argument was reduced (see below), else 0
@@ -49,7 +52,7 @@ struct AtanFold {
   const bool reduce = lo > hi66;
   a.num = reduce ? diff : lo;
   a.den = reduce ? sum : hi;
-  a.offset = reduce ? 0.78539816339744830962 + 0.5 * 6.123233995736765886130e-17 : 0.0;  // pi/4 + its low bits
+  a.offset = reduce ? 0.5 * atan_pi_2 + 0.5 * atan_morebits : 0.0;  // pi/4 and its low bits
   a.negative = x < 0.0;
   return a;
 }
@@ -62,8 +65,7 @@ struct AtanFold {
        4.853903996359136964868e2) * z + 1.945506571482613964425e2;
 }
 [[gnu::always_inline]] inline double atan_finish(const AtanFold& a, double t, double p_over_q) {
-  constexpr double pi = 3.14159265358979323846, pi_2 = 1.57079632679489661923;
-  constexpr double morebits = 6.123233995736765886130e-17;  // pi/2 - double(pi/2)
+  constexpr double pi = 3.14159265358979323846, pi_2 = atan_pi_2, morebits = atan_morebits;
   const double a0 = t + t * p_over_q;
   const double a1 = a0 + a.offset;
   const double a1s = (pi_2 - a1) + morebits;  // atan(y/|x|) = pi/2 - atan(|x|/y)

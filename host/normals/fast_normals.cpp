@@ -17,7 +17,7 @@ using normals_detail::unit_or_zero;
 // One class of the scatter plan (VertexNormalIndex): n entries of C corners each, summed in registers. An opening
 // entry starts from +0 + c (not c: +0 + -0 is +0, as when adding to a zeroed sum).
 template <int C, bool Open>
-[[gnu::always_inline]] inline void plan_class(const double* products, dvec3* sums, const std::uint32_t*& vertex,
+[[gnu::always_inline]] inline void add_plan_entries(const double* products, dvec3* sums, const std::uint32_t*& vertex,
                                               const std::uint16_t*& corner, unsigned n) {
   constexpr std::size_t B = normals_detail::face_block_size;
   for (unsigned e = 0; e < n; ++e) {
@@ -55,14 +55,14 @@ std::size_t accumulate_one(const TriMesh& mesh, NormalWeighting w, const VertexN
     const std::size_t count = first < n ? std::min(B, n - first) : 0;
     normals_detail::face_products(w, P, T, nullptr, first, count, b);
     const std::uint16_t* cls = &index.plan_class[VertexNormalIndex::plan_classes * k];
-    plan_class<4, true>(b.v, sums, vertex, corner, cls[0]);
-    plan_class<3, true>(b.v, sums, vertex, corner, cls[1]);
-    plan_class<2, true>(b.v, sums, vertex, corner, cls[2]);
-    plan_class<1, true>(b.v, sums, vertex, corner, cls[3]);
-    plan_class<4, false>(b.v, sums, vertex, corner, cls[4]);
-    plan_class<3, false>(b.v, sums, vertex, corner, cls[5]);
-    plan_class<2, false>(b.v, sums, vertex, corner, cls[6]);
-    plan_class<1, false>(b.v, sums, vertex, corner, cls[7]);
+    add_plan_entries<4, true>(b.v, sums, vertex, corner, cls[0]);
+    add_plan_entries<3, true>(b.v, sums, vertex, corner, cls[1]);
+    add_plan_entries<2, true>(b.v, sums, vertex, corner, cls[2]);
+    add_plan_entries<1, true>(b.v, sums, vertex, corner, cls[3]);
+    add_plan_entries<4, false>(b.v, sums, vertex, corner, cls[4]);
+    add_plan_entries<3, false>(b.v, sums, vertex, corner, cls[5]);
+    add_plan_entries<2, false>(b.v, sums, vertex, corner, cls[6]);
+    add_plan_entries<1, false>(b.v, sums, vertex, corner, cls[7]);
     for (std::uint32_t r = index.close_offsets[k]; r < index.close_offsets[k + 1]; ++r)
       zeros += normals_detail::unit_or_zero_all(sums + close[2 * r], close[2 * r + 1] - close[2 * r]);
   }
@@ -223,7 +223,7 @@ VertexNormalIndex build_vertex_normal_index(const TriMesh& mesh, int threads) {
     // order, cut into entries of at most C corners and emitted class by class.
     index.plan_class.assign(VertexNormalIndex::plan_classes * blocks, 0);
     index.plan_corner.reserve(3 * nt);
-    std::vector<std::uint32_t> slot(nv, UINT32_MAX), verts, offset;
+    std::vector<std::uint32_t> slot(nv, UINT32_MAX), verts, offset, fill;
     std::vector<std::uint16_t> codes;
     std::vector<std::uint8_t> opened(nv, 0);
     std::vector<std::uint32_t> bucket[VertexNormalIndex::plan_classes];  // (vertex, first code index, count)
@@ -242,7 +242,7 @@ VertexNormalIndex build_vertex_normal_index(const TriMesh& mesh, int threads) {
         for (const auto v : mesh.triangles[first + i]) ++offset[slot[v] + 1];
       for (std::size_t j = 0; j < verts.size(); ++j) offset[j + 1] += offset[j];
       codes.assign(3 * count, 0);
-      std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+      fill.assign(offset.begin(), offset.end() - 1);
       for (std::size_t i = 0; i < count; ++i)
         for (int c = 0; c < 3; ++c)
           codes[fill[slot[mesh.triangles[first + i][c]]]++] = static_cast<std::uint16_t>(3 * c * B + i);
