@@ -19,13 +19,6 @@ namespace {
 using glm::dvec3;
 using Clock = std::chrono::steady_clock;
 
-NormalWeighting weighting_of(const std::string& s) {
-  if (s == "uniform") return NormalWeighting::uniform;
-  if (s == "area") return NormalWeighting::area;
-  if (s == "angle") return NormalWeighting::angle;
-  return NormalWeighting::max;
-}
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -45,6 +38,14 @@ std::string fmt(const char* f, double v) {
 }
 
 }  // namespace
+
+NormalWeighting scheme_weighting(const std::string& s) {
+  if (s == "uniform") return NormalWeighting::uniform;
+  if (s == "area") return NormalWeighting::area;
+  if (s == "angle") return NormalWeighting::angle;
+  PHONGCL_CHECK(s == "max", "not one of phongcl's schemes");
+  return NormalWeighting::max;
+}
 
 std::vector<std::string> parse_scheme_list(const std::string& list) {
   std::vector<std::string> out;
@@ -102,7 +103,7 @@ ComparisonResult run_comparison(const ComparisonInput& input, const ComparisonOp
       row.normals.reserve(slot_vertex.size());
       for (const auto v : slot_vertex) row.normals.push_back(peer.normals[v]);
     } else {
-      const NormalWeighting w = weighting_of(scheme);
+      const NormalWeighting w = scheme_weighting(scheme);
       std::vector<dvec3> first;
       // The output buffer is reused across runs, as OpenMesh reuses its normal property (neither row times an
       // allocation); each run still writes every normal from the positions.

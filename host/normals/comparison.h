@@ -17,6 +17,8 @@ namespace phongcl {
 
 // "uniform", "area", "angle", "max" (phongcl's, robust variant) and "openmesh" (update_vertex_normals()).
 std::vector<std::string> parse_scheme_list(const std::string& comma_separated);  // UsageError on unknown names
+// The weighting of one of phongcl's schemes (any name parse_scheme_list accepts except "openmesh").
+NormalWeighting scheme_weighting(const std::string& scheme);
 
 struct ComparisonInput {
   std::string surface, tessellation;   // the CSV's first two columns

@@ -33,13 +33,6 @@ struct NormalsArgs {
   bool convergence = false, no_peer = false;
 };
 
-NormalWeighting weighting_of(const std::string& s) {
-  if (s == "uniform") return NormalWeighting::uniform;
-  if (s == "area") return NormalWeighting::area;
-  if (s == "angle") return NormalWeighting::angle;
-  return NormalWeighting::max;
-}
-
 void render_sheet(const NormalsArgs& a, const std::vector<std::string>& schemes, bool crease_given) {
   std::vector<std::string> ours;
   for (const auto& s : schemes)
@@ -65,7 +58,7 @@ void render_sheet(const NormalsArgs& a, const std::vector<std::string>& schemes,
   for (const auto& scheme : ours) {
     Scene s = base;
     for (Object& o : s.objects) {
-      o.normals = weighting_of(scheme);
+      o.normals = scheme_weighting(scheme);
       if (crease_given) o.crease_angle = a.crease_angle;
     }
     renders.push_back(render_one(std::move(s)));
