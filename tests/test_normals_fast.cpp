@@ -3,12 +3,16 @@
 // degenerate-face rules and fallback, crease splitting with the robust variant, and the OpenMesh peer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <numeric>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include "mesh/mesh_io.h"
 #include "mesh/vertex_normals.h"
@@ -138,7 +142,15 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
   odd.positions.push_back({std::numeric_limits<double>::infinity(), 0, 0});
   odd.triangles.push_back({0, 1, static_cast<std::uint32_t>(odd.positions.size() - 1)});
   ASSERT_GT(odd.positions.size(), base);
-  const TriMesh meshes[] = {make_surface(torus).mesh, make_surface(sphere).mesh, odd};
+  // The AVX-512 gather loads 32 bytes per vertex and sends each group of 8 faces that uses the last vertex through
+  // the scalar gather: numbered backwards, the torus uses its last vertex in its first faces, among full groups.
+  TriMesh backwards = make_surface(torus).mesh;
+  const auto last = static_cast<std::uint32_t>(backwards.positions.size() - 1);
+  std::reverse(backwards.positions.begin(), backwards.positions.end());
+  for (auto& t : backwards.triangles)
+    for (auto& v : t) v = last - v;
+  ASSERT_EQ(backwards.triangles[0][0], last);
+  const TriMesh meshes[] = {make_surface(torus).mesh, make_surface(sphere).mesh, odd, backwards};
   using normals_detail::VectorIsa;
   struct Result {
     std::vector<dvec3> fast, render;
@@ -170,6 +182,43 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
   // and says so.
   if (clones == 0) GTEST_SKIP() << "this CPU runs only the baseline clone: nothing to compare";
   std::printf("compared %d vector clone(s) with the baseline, now %s\n", clones, normals_detail::active_vector_isa());
+}
+
+TEST(NormalsFast, FaceLoopsNeverReadPastTheLastVertex) {
+  // The AVX-512 gather loads 32 bytes per vertex (8 past its z): positions that end exactly at a page with no
+  // access (a read past the last vertex would fault), faces using the last vertex in full groups of 8, in a
+  // group's every slot and in the tail; every clone must run and give face_kernel's results.
+  const long page = sysconf(_SC_PAGESIZE);
+  void* map = mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(map, MAP_FAILED);
+  ASSERT_EQ(mprotect(static_cast<char*>(map) + page, page, PROT_NONE), 0);
+  constexpr std::uint32_t nv = 40;
+  auto* P = reinterpret_cast<dvec3*>(static_cast<char*>(map) + page) - nv;
+  for (std::uint32_t v = 0; v < nv; ++v) P[v] = dvec3(std::cos(0.3 * v), std::sin(0.7 * v), 0.05 * v);
+  std::vector<std::array<std::uint32_t, 3>> T;
+  for (std::uint32_t f = 0; f < 61; ++f) {
+    std::array<std::uint32_t, 3> t = {f % nv, (3 * f + 1) % nv, (7 * f + 5) % nv};
+    if (f % 9 == 4 || f >= 58) t[f % 3] = nv - 1;  // the last vertex in groups 0-6 and the 5-face tail
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) t = {nv - 1, f % 20, 20 + f % 19};
+    T.push_back(t);
+  }
+  using normals_detail::VectorIsa;
+  for (const VectorIsa isa : {VectorIsa::baseline, VectorIsa::avx2, VectorIsa::avx512}) {
+    if (!normals_detail::select_vector_isa(isa)) continue;
+    SCOPED_TRACE(normals_detail::active_vector_isa());
+    for (const NormalWeighting w : schemes) {
+      SCOPED_TRACE(to_string(w));
+      normals_detail::FaceProducts out;
+      normals_detail::face_products(w, P, nv, T.data(), nullptr, 0, T.size(), out);
+      for (std::size_t i = 0; i < T.size(); ++i) {
+        const auto r = normals_detail::face_kernel(w, P[T[i][0]], P[T[i][1]], P[T[i][2]]);
+        for (int k = 0; k < 3; ++k)
+          for (int c = 0; c < 3; ++c) ASSERT_EQ(out.at(k, c, i), r.w[k] * r.normal[c]) << i << " " << k;
+      }
+    }
+  }
+  ASSERT_TRUE(normals_detail::select_vector_isa(VectorIsa::best));
+  munmap(map, 2 * page);
 }
 
 TEST(NormalsFast, CubeCornerAndIcosahedronClosedForms) {

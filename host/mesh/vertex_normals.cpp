@@ -87,7 +87,7 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
   normals_detail::FaceBlock block;
   for (std::size_t first = 0; first < nt; first += normals_detail::face_block_size) {
     const std::size_t count = std::min(normals_detail::face_block_size, nt - first);
-    normals_detail::face_block(weighting, P.data(), T.data(), nullptr, first, count, block);
+    normals_detail::face_block(weighting, P.data(), nv, T.data(), nullptr, first, count, block);
     for (std::size_t i = 0; i < count; ++i) {
       const std::size_t f = first + i;
       face_normal[f] = dvec3(block.nx[i], block.ny[i], block.nz[i]);

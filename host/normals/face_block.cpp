@@ -12,6 +12,10 @@
 #include <atomic>
 #include <cmath>
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
+
 #include "normals/face_kernel.h"
 
 namespace phongcl::normals_detail {
@@ -34,9 +38,9 @@ struct Coords {
 
 #define PHONGCL_INLINE inline __attribute__((always_inline))
 
-// Edges of the block's faces (a local origin at p0), and the range test of face_kernel.
+// Edges of the faces [first, first + n) of the block (a local origin at p0), into c from entry at.
 PHONGCL_INLINE void gather(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
-                           std::size_t first, std::size_t n, Coords& c) {
+                           std::size_t first, std::size_t n, Coords& c, std::size_t at = 0) {
   const auto edges = [&](std::size_t i, const std::array<std::uint32_t, 3>& t) {
     const double* p0 = &P[t[0]].x;
     const double* p1 = &P[t[1]].x;
@@ -49,11 +53,15 @@ PHONGCL_INLINE void gather(const dvec3* P, const std::array<std::uint32_t, 3>* T
     c.e2z[i] = p2[2] - p0[2];
   };
   if (ids) {
-    for (std::size_t i = 0; i < n; ++i) edges(i, T[ids[first + i]]);
+    for (std::size_t i = 0; i < n; ++i) edges(at + i, T[ids[first + i]]);
   } else {
     const auto* Tb = T + first;
-    for (std::size_t i = 0; i < n; ++i) edges(i, Tb[i]);
+    for (std::size_t i = 0; i < n; ++i) edges(at + i, Tb[i]);
   }
+}
+
+// The range test of face_kernel on the gathered edges.
+PHONGCL_INLINE void range_test(std::size_t n, Coords& c) {
   for (std::size_t i = 0; i < n; ++i) {
     const double m = std::max(std::max(std::max(std::fabs(c.e1x[i]), std::fabs(c.e1y[i])),
                                        std::max(std::fabs(c.e1z[i]), std::fabs(c.e2x[i]))),
@@ -64,6 +72,76 @@ PHONGCL_INLINE void gather(const dvec3* P, const std::array<std::uint32_t, 3>* T
   unsigned any = 0;
   for (std::size_t i = 0; i < n; ++i) any |= c.outside[i] != 0.0;
   c.any_outside = any;
+}
+
+#if PHONGCL_X86_CLONES
+// The AVX-512 clone's gather of consecutive faces, 8 at a time: each vertex as one 256-bit load (x, y, z and 8
+// bytes of the next vertex, which the transposes drop), two faces per 512-bit register, the edges subtracted there
+// (the same subtractions, so the same bits) and transposed into the structure-of-arrays by 7 permutes per edge:
+// about half the instructions of 9 scalar loads, 6 subtractions and 6 stores per face. The loads reach 8 bytes past
+// a vertex, so the caller uses it only when every index of the block is below the last vertex.
+PHONGCL_TARGET_512 PHONGCL_INLINE void transpose_edges_512(__m512d e0, __m512d e1, __m512d e2, __m512d e3, double* x,
+                                                           double* y, double* z) {
+  // e_q = [x y z - | x y z -] of faces 2q and 2q + 1.
+  const __m512i xy = _mm512_set_epi64(13, 9, 5, 1, 12, 8, 4, 0), zz = _mm512_set_epi64(14, 10, 6, 2, 14, 10, 6, 2);
+  const __m512i lo = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0), hi = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+  const __m512d xy01 = _mm512_permutex2var_pd(e0, xy, e1), xy23 = _mm512_permutex2var_pd(e2, xy, e3);
+  const __m512d z01 = _mm512_permutex2var_pd(e0, zz, e1), z23 = _mm512_permutex2var_pd(e2, zz, e3);
+  _mm512_store_pd(x, _mm512_permutex2var_pd(xy01, lo, xy23));
+  _mm512_store_pd(y, _mm512_permutex2var_pd(xy01, hi, xy23));
+  _mm512_store_pd(z, _mm512_permutex2var_pd(z01, lo, z23));
+}
+// (GCC 12 reports _mm512_insertf64x4's own _mm512_undefined_pd as maybe uninitialised.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+PHONGCL_TARGET_512 PHONGCL_INLINE void gather_512(const dvec3* P, std::size_t vertices,
+                                                  const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
+                                                  std::size_t first, std::size_t n, Coords& c) {
+  if (ids) {
+    gather(P, T, ids, first, n, c);
+    return;
+  }
+  if (vertices < 2) {
+    gather(P, T, ids, first, n, c);
+    return;
+  }
+  const std::uint32_t* t = T[first].data();
+  const __m512i last = _mm512_set1_epi32(static_cast<int>(vertices - 1));
+  const double* base = &P[0].x;
+  const auto pair = [base](std::uint32_t a, std::uint32_t b) PHONGCL_TARGET_512 {
+    return _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_loadu_pd(base + 3 * std::size_t(a))),
+                              _mm256_loadu_pd(base + 3 * std::size_t(b)), 1);
+  };
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const std::uint32_t* f = t + 3 * i;
+    // The 24 indices against the last vertex (whose 256-bit load would leave the array): such groups go scalar.
+    const __m512i top = _mm512_max_epu32(_mm512_loadu_si512(f), _mm512_zextsi256_si512(_mm256_loadu_si256(
+                                                                    reinterpret_cast<const __m256i*>(f + 16))));
+    if (_mm512_cmpge_epu32_mask(top, last) != 0) [[unlikely]] {
+      gather(P, T, nullptr, first + i, 8, c, i);
+      continue;
+    }
+#define PHONGCL_EDGES(q)                                                                                            \
+  const __m512d p0_##q = pair(f[6 * q], f[6 * q + 3]), p1_##q = pair(f[6 * q + 1], f[6 * q + 4]);                   \
+  const __m512d p2_##q = pair(f[6 * q + 2], f[6 * q + 5]);                                                          \
+  const __m512d e1_##q = _mm512_sub_pd(p1_##q, p0_##q), e2_##q = _mm512_sub_pd(p2_##q, p0_##q);
+    PHONGCL_EDGES(0)
+    PHONGCL_EDGES(1)
+    PHONGCL_EDGES(2)
+    PHONGCL_EDGES(3)
+#undef PHONGCL_EDGES
+    transpose_edges_512(e1_0, e1_1, e1_2, e1_3, c.e1x + i, c.e1y + i, c.e1z + i);
+    transpose_edges_512(e2_0, e2_1, e2_2, e2_3, c.e2x + i, c.e2y + i, c.e2z + i);
+  }
+  gather(P, T, nullptr, first + i, n - i, c, i);
+}
+#pragma GCC diagnostic pop
+#endif
+// The plain gather for the baseline and AVX2 clones.
+PHONGCL_INLINE void gather_plain(const dvec3* P, std::size_t, const std::array<std::uint32_t, 3>* T,
+                                 const std::uint32_t* ids, std::size_t first, std::size_t n, Coords& c) {
+  gather(P, T, ids, first, n, c);
 }
 
 // The weighted normals w_k * n of face i's three corners, in FaceProducts' layout.
@@ -80,10 +158,9 @@ PHONGCL_INLINE void store_products(FaceProducts& out, std::size_t i, double w0, 
   out.at(2, 2, i) = w2 * nz;
 }
 
+// The kernels on gathered, range-tested edges.
 template <NormalWeighting W>
-PHONGCL_INLINE void body_block(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
-                               std::size_t first, std::size_t n, FaceBlock& out, Coords& c) {
-  gather(P, T, ids, first, n, c);
+PHONGCL_INLINE void body_block(std::size_t n, FaceBlock& out, const Coords& c) {
   for (std::size_t i = 0; i < n; ++i) {
     const bool ok = face_core<W>(c.e1x[i], c.e1y[i], c.e1z[i], c.e2x[i], c.e2y[i], c.e2z[i], out.nx[i], out.ny[i],
                                  out.nz[i], out.w0[i], out.w1[i], out.w2[i]);
@@ -149,9 +226,7 @@ PHONGCL_INLINE void angle_products(std::size_t n, FaceProducts& out, const Coord
 }
 
 template <NormalWeighting W>
-PHONGCL_INLINE void body_products(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
-                                  std::size_t first, std::size_t n, FaceProducts& out, Coords& c) {
-  gather(P, T, ids, first, n, c);
+PHONGCL_INLINE void body_products(std::size_t n, FaceProducts& out, const Coords& c) {
   if constexpr (W == NormalWeighting::angle) {
     angle_products(n, out, c);
     return;
@@ -191,29 +266,35 @@ PHONGCL_INLINE void body_unit(double* v, std::size_t n, double* flag) {
   }
 }
 
-using BlockFn = void (*)(const dvec3*, const std::array<std::uint32_t, 3>*, const std::uint32_t*, std::size_t,
-                         std::size_t, FaceBlock&, Coords&);
-using ProductsFn = void (*)(const dvec3*, const std::array<std::uint32_t, 3>*, const std::uint32_t*, std::size_t,
-                            std::size_t, FaceProducts&, Coords&);
+using BlockFn = void (*)(const dvec3*, std::size_t, const std::array<std::uint32_t, 3>*, const std::uint32_t*,
+                         std::size_t, std::size_t, FaceBlock&, Coords&);
+using ProductsFn = void (*)(const dvec3*, std::size_t, const std::array<std::uint32_t, 3>*, const std::uint32_t*,
+                            std::size_t, std::size_t, FaceProducts&, Coords&);
 using UnitFn = void (*)(double*, std::size_t, double*);
 
-#define PHONGCL_DEFINE_VARIANT(SUFFIX, TARGET)                                                                    \
+#define PHONGCL_DEFINE_VARIANT(SUFFIX, TARGET, GATHER)                                                            \
   template <NormalWeighting W>                                                                                    \
-  TARGET void block_##SUFFIX(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,     \
-                             std::size_t first, std::size_t n, FaceBlock& out, Coords& c) {                       \
-    body_block<W>(P, T, ids, first, n, out, c);                                                                   \
+  TARGET void block_##SUFFIX(const dvec3* P, std::size_t nv, const std::array<std::uint32_t, 3>* T,               \
+                             const std::uint32_t* ids, std::size_t first, std::size_t n, FaceBlock& out,          \
+                             Coords& c) {                                                                         \
+    GATHER(P, nv, T, ids, first, n, c);                                                                           \
+    range_test(n, c);                                                                                             \
+    body_block<W>(n, out, c);                                                                                     \
   }                                                                                                               \
   template <NormalWeighting W>                                                                                    \
-  TARGET void products_##SUFFIX(const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,  \
-                                std::size_t first, std::size_t n, FaceProducts& out, Coords& c) {                 \
-    body_products<W>(P, T, ids, first, n, out, c);                                                                \
+  TARGET void products_##SUFFIX(const dvec3* P, std::size_t nv, const std::array<std::uint32_t, 3>* T,            \
+                                const std::uint32_t* ids, std::size_t first, std::size_t n, FaceProducts& out,    \
+                                Coords& c) {                                                                      \
+    GATHER(P, nv, T, ids, first, n, c);                                                                           \
+    range_test(n, c);                                                                                             \
+    body_products<W>(n, out, c);                                                                                  \
   }                                                                                                               \
   TARGET void unit_##SUFFIX(double* v, std::size_t n, double* flag) { body_unit(v, n, flag); }
 
-PHONGCL_DEFINE_VARIANT(base, )
+PHONGCL_DEFINE_VARIANT(base, , gather_plain)
 #if PHONGCL_X86_CLONES
-PHONGCL_DEFINE_VARIANT(v512, PHONGCL_TARGET_512)
-PHONGCL_DEFINE_VARIANT(v256, PHONGCL_TARGET_256)
+PHONGCL_DEFINE_VARIANT(v512, PHONGCL_TARGET_512, gather_512)
+PHONGCL_DEFINE_VARIANT(v256, PHONGCL_TARGET_256, gather_plain)
 #endif
 
 struct Dispatch {
@@ -298,12 +379,12 @@ void redo_outside(NormalWeighting w, const dvec3* P, const std::array<std::uint3
 }
 }  // namespace
 
-void face_block(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
-                std::size_t first, std::size_t count, FaceBlock& out) {
+void face_block(NormalWeighting w, const dvec3* P, std::size_t vertices, const std::array<std::uint32_t, 3>* T,
+                const std::uint32_t* ids, std::size_t first, std::size_t count, FaceBlock& out) {
   const int s = slot(w);
   if (s < 0) return;
   Coords c;
-  dispatch().block[s](P, T, ids, first, count, out, c);
+  dispatch().block[s](P, vertices, T, ids, first, count, out, c);
   redo_outside(w, P, T, ids, first, count, c, [&](std::size_t i, const FaceResult& r) {
     out.nx[i] = r.normal.x;
     out.ny[i] = r.normal.y;
@@ -315,12 +396,12 @@ void face_block(NormalWeighting w, const dvec3* P, const std::array<std::uint32_
   });
 }
 
-void face_products(NormalWeighting w, const dvec3* P, const std::array<std::uint32_t, 3>* T,
+void face_products(NormalWeighting w, const dvec3* P, std::size_t vertices, const std::array<std::uint32_t, 3>* T,
                    const std::uint32_t* ids, std::size_t first, std::size_t count, FaceProducts& out) {
   const int s = slot(w);
   if (s < 0) return;
   Coords c;
-  dispatch().products[s](P, T, ids, first, count, out, c);
+  dispatch().products[s](P, vertices, T, ids, first, count, out, c);
   redo_outside(w, P, T, ids, first, count, c, [&](std::size_t i, const FaceResult& r) {
     store_products(out, i, r.w[0], r.w[1], r.w[2], r.normal.x, r.normal.y, r.normal.z);
     out.degenerate[i] = r.degenerate ? 1.0 : 0.0;

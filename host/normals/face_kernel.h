@@ -253,8 +253,9 @@ struct FaceBlock {
   alignas(64) double w0[face_block_size], w1[face_block_size], w2[face_block_size];
   alignas(64) double degenerate[face_block_size];  // 1 or 0 (a double keeps the loop in one lane width)
 };
-void face_block(NormalWeighting w, const dvec3* positions, const std::array<std::uint32_t, 3>* triangles,
-                const std::uint32_t* face_ids, std::size_t first, std::size_t count, FaceBlock& out);
+void face_block(NormalWeighting w, const dvec3* positions, std::size_t vertices,
+                const std::array<std::uint32_t, 3>* triangles, const std::uint32_t* face_ids, std::size_t first,
+                std::size_t count, FaceBlock& out);
 
 // The same faces as corner contributions w_k * n_f (component-wise, so the same bits as weight * face_normal in
 // the render path's sums): what the fast path adds into its vertex sums, computed in the vectorised loop.
@@ -266,8 +267,9 @@ struct FaceProducts {
   double& at(int k, int c, std::size_t i) { return v[(3 * k + c) * face_block_size + i]; }
   double at(int k, int c, std::size_t i) const { return v[(3 * k + c) * face_block_size + i]; }
 };
-void face_products(NormalWeighting w, const dvec3* positions, const std::array<std::uint32_t, 3>* triangles,
-                   const std::uint32_t* face_ids, std::size_t first, std::size_t count, FaceProducts& out);
+void face_products(NormalWeighting w, const dvec3* positions, std::size_t vertices,
+                   const std::array<std::uint32_t, 3>* triangles, const std::uint32_t* face_ids, std::size_t first,
+                   std::size_t count, FaceProducts& out);
 
 // The instruction-set clones of the block loops above and below (face_block.cpp). By default the widest one the CPU
 // runs (best); select_vector_isa switches every later call to another (tests compare their bits; do not call it

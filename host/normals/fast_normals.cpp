@@ -53,7 +53,7 @@ std::size_t accumulate_one(const TriMesh& mesh, NormalWeighting w, const VertexN
   for (std::size_t k = 0; k < blocks; ++k) {
     const std::size_t first = k * B;
     const std::size_t count = first < n ? std::min(B, n - first) : 0;
-    normals_detail::face_products(w, P, T, nullptr, first, count, b);
+    normals_detail::face_products(w, P, mesh.positions.size(), T, nullptr, first, count, b);
     const std::uint16_t* cls = &index.plan_class[VertexNormalIndex::plan_classes * k];
     add_plan_entries<4, true>(b.v, sums, vertex, corner, cls[0]);
     add_plan_entries<3, true>(b.v, sums, vertex, corner, cls[1]);
@@ -86,7 +86,7 @@ std::size_t accumulate(const TriMesh& mesh, NormalWeighting w, const VertexNorma
   normals_detail::FaceProducts b;
   for (std::size_t first = 0; first < n; first += normals_detail::face_block_size) {
     const std::size_t count = std::min(normals_detail::face_block_size, n - first);
-    normals_detail::face_products(w, mesh.positions.data(), T, ids, first, count, b);
+    normals_detail::face_products(w, mesh.positions.data(), mesh.positions.size(), T, ids, first, count, b);
     for (std::size_t i = 0; i < count; ++i) {
       const auto& tri = T[ids[first + i]];
       if (tri[0] >= lo && tri[0] < hi) sums[tri[0]] += dvec3(b.at(0, 0, i), b.at(0, 1, i), b.at(0, 2, i));
