@@ -19,14 +19,19 @@ namespace {
 namespace fs = std::filesystem;
 using Tri = std::array<std::uint32_t, 3>;
 
-// A per-process scratch folder: test files are written there, not into the source tree.
+// A per-process scratch folder: test files are written there, not into the source tree, and it is removed when the
+// test program exits.
+struct ScratchDir {
+  fs::path path = fs::temp_directory_path() / ("phongcl_mesh_io_" + std::to_string(::getpid()));
+  ScratchDir() { fs::create_directories(path); }
+  ~ScratchDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+};
 fs::path scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("phongcl_mesh_io_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const ScratchDir dir;
+  return dir.path;
 }
 
 fs::path write_file(const std::string& name, const std::string& text) {
