@@ -164,6 +164,22 @@ TEST_F(Cli, UsageErrors) {
   expect_no_output();
 }
 
+TEST_F(Cli, NormalsShuffleNamesTheOrderInTableAndCsv) {
+  const fs::path csv = dir_ / "n.csv";
+  const CliRun r = run("normals --surface torus --resolution 8 --repeat 1 --weights angle --shuffle --seed 3 --csv " +
+                       csv.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("torus (irregular shuffled): 192 vertices"), std::string::npos) << r.output;
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("torus,irregular shuffled,192,angle,", 0), 0u) << line;
+  const CliRun bad = run("normals --convergence --shuffle");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--shuffle"), std::string::npos) << bad.output;
+}
+
 TEST_F(Cli, NoMatchingDeviceIsExitCode5) {
   const auto g = write("ok.json", scene(sphere));
   const CliRun r = run(render_args(g) + " --device no-such-device-anywhere");

@@ -160,6 +160,60 @@ TEST(NormalsComparison, CsvColumnsAndRows) {
   EXPECT_THROW(parse_scheme_list("uniform,cotan"), UsageError);
 }
 
+TEST(NormalsComparison, ShuffledOrderIsTheSameMesh) {
+  // --shuffle: a permutation of the vertices (true normals and colours with them) and of the faces, each face's
+  // corners in their order; the same seed gives the same order. The errors are those of the original order up to
+  // the rounding of the sums, which now run over each vertex's faces in another order (1e-12 of each statistic).
+  SurfaceSpec spec{SurfaceKind::torus, Tessellation::irregular, 12, 0.0, 3};
+  SurfaceMesh s = make_surface(spec);
+  ComparisonInput in{"torus", "irregular", s.mesh, s.true_normals, s.cell};
+  for (std::size_t v = 0; v < in.mesh.positions.size(); ++v) in.mesh.colors.push_back(dvec3(double(v), 0.0, 0.0));
+  ComparisonInput a = in, b = in, c = in;
+  shuffle_order(a, 7);
+  shuffle_order(b, 7);
+  shuffle_order(c, 8);
+  EXPECT_EQ(a.tessellation, "irregular shuffled");
+  EXPECT_TRUE(a.mesh.positions == b.mesh.positions && a.mesh.triangles == b.mesh.triangles);
+  EXPECT_FALSE(a.mesh.positions == c.mesh.positions);
+  ASSERT_EQ(a.mesh.positions.size(), in.mesh.positions.size());
+  ASSERT_EQ(a.mesh.triangles.size(), in.mesh.triangles.size());
+  std::vector<int> seen(in.mesh.positions.size(), 0);
+  std::size_t moved = 0;
+  for (std::size_t v = 0; v < a.mesh.positions.size(); ++v) {
+    const auto old = static_cast<std::size_t>(a.mesh.colors[v].x);  // the colour carries the old index
+    ASSERT_LT(old, seen.size());
+    ++seen[old];
+    moved += old != v;
+    EXPECT_EQ(a.mesh.positions[v], in.mesh.positions[old]);
+    EXPECT_EQ(a.truth[v], in.truth[old]);
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), std::ptrdiff_t(seen.size()));  // a bijection
+  EXPECT_GT(moved, seen.size() / 2);
+  // Faces: the same triangles (as old-index triples with the corner order kept), in another order.
+  const auto old_triple = [&](const std::array<std::uint32_t, 3>& t) {
+    return std::array<std::uint32_t, 3>{static_cast<std::uint32_t>(a.mesh.colors[t[0]].x),
+                                        static_cast<std::uint32_t>(a.mesh.colors[t[1]].x),
+                                        static_cast<std::uint32_t>(a.mesh.colors[t[2]].x)};
+  };
+  std::vector<std::array<std::uint32_t, 3>> got, want = in.mesh.triangles;
+  for (const auto& t : a.mesh.triangles) got.push_back(old_triple(t));
+  EXPECT_FALSE(got == want);
+  std::sort(got.begin(), got.end());
+  std::sort(want.begin(), want.end());
+  EXPECT_TRUE(got == want);
+  ComparisonOptions opt;
+  opt.repeat = 1;
+  opt.verify_threads = 2;
+  const ComparisonResult r0 = run_comparison(in, opt), r1 = run_comparison(a, opt);
+  ASSERT_EQ(r0.rows.size(), r1.rows.size());
+  for (std::size_t k = 0; k < r0.rows.size(); ++k) {
+    SCOPED_TRACE(r0.rows[k].scheme);
+    EXPECT_NEAR(r1.rows[k].stats.mean, r0.rows[k].stats.mean, 1e-12 * r0.rows[k].stats.mean);
+    EXPECT_NEAR(r1.rows[k].stats.max, r0.rows[k].stats.max, 1e-12 * r0.rows[k].stats.max);
+    EXPECT_TRUE(r1.rows[k].threads_identical);
+  }
+}
+
 TEST(NormalsComparison, MeshFileComparesAgainstTheMean) {
   // Without truth: errors against the normalised mean of phongcl's schemes, creases reported at crease 40.
   TriMesh m;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "lights/sampling.h"
 #include "normals/face_kernel.h"
 #include "normals/openmesh_peer.h"
 
@@ -59,6 +60,36 @@ std::vector<std::string> parse_scheme_list(const std::string& list) {
   }
   if (out.empty()) throw UsageError("--weights: no scheme given");
   return out;
+}
+
+void shuffle_order(ComparisonInput& input, std::uint64_t seed) {
+  TriMesh& mesh = input.mesh;
+  SplitMix64 rng(seed);
+  const auto permutation = [&rng](std::size_t n) {
+    std::vector<std::uint32_t> p(n);
+    for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = n; i > 1; --i) std::swap(p[i - 1], p[rng.next() % i]);
+    return p;
+  };
+  const std::vector<std::uint32_t> old_of = permutation(mesh.positions.size());  // new vertex i was old_of[i]
+  std::vector<std::uint32_t> new_of(old_of.size());
+  for (std::size_t i = 0; i < old_of.size(); ++i) new_of[old_of[i]] = static_cast<std::uint32_t>(i);
+  const auto permuted = [&old_of](const std::vector<dvec3>& v) {
+    std::vector<dvec3> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[old_of[i]];
+    return out;
+  };
+  mesh.positions = permuted(mesh.positions);
+  for (auto* per_vertex : {&input.truth, &mesh.colors, &mesh.normals})
+    if (!per_vertex->empty()) *per_vertex = permuted(*per_vertex);
+  const std::vector<std::uint32_t> face_of = permutation(mesh.triangles.size());
+  std::vector<std::array<std::uint32_t, 3>> triangles(face_of.size());
+  for (std::size_t f = 0; f < face_of.size(); ++f) {
+    const auto& t = mesh.triangles[face_of[f]];
+    triangles[f] = {new_of[t[0]], new_of[t[1]], new_of[t[2]]};
+  }
+  mesh.triangles = std::move(triangles);
+  input.tessellation += " shuffled";
 }
 
 ComparisonResult run_comparison(const ComparisonInput& input, const ComparisonOptions& options) {

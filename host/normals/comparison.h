@@ -27,6 +27,12 @@ struct ComparisonInput {
   double cell = 0.0;                   // parameter cell size (surfaces)
 };
 
+// Renumbers the vertices and reorders the faces by seeded random permutations (Fisher-Yates on SplitMix64; each face
+// keeps its corner order, so its orientation; true normals, colours and file normals follow their vertices) and appends " shuffled" to
+// the tessellation: the same mesh in the memory order of one with no locality. The speed of every row depends on
+// that order, OpenMesh's circulators far more than the face loops (docs/NORMALS.md "Speed").
+void shuffle_order(ComparisonInput& input, std::uint64_t seed);
+
 struct ComparisonOptions {
   std::vector<std::string> schemes{"uniform", "area", "angle", "max", "openmesh"};
   double crease_angle = 180.0;

@@ -30,7 +30,7 @@ struct NormalsArgs {
   int resolution = 100, threads = 1, repeat = 3, levels = 5, verify_threads = 0, width = 0, height = 0;
   double offset = 0.0, crease_angle = 180.0, diff_scale = 10.0;
   unsigned long long seed = 1;
-  bool convergence = false, no_peer = false;
+  bool convergence = false, no_peer = false, shuffle = false;
 };
 
 void render_sheet(const NormalsArgs& a, const std::vector<std::string>& schemes, bool crease_given) {
@@ -121,6 +121,7 @@ int run_normals(const NormalsArgs& a, bool crease_given) {
   std::string csv = csv_header();
   if (a.convergence) {
     if (!a.mesh.empty()) throw UsageError("--convergence: needs an analytic --surface, not a mesh file");
+    if (a.shuffle) throw UsageError("--shuffle: not with --convergence (the ladder times nothing it reports)");
     const ConvergenceResult r = run_convergence(spec, a.levels, opt);
     for (const auto& l : r.levels) csv += csv_rows(l);
     std::cout << format_convergence(r);
@@ -139,6 +140,7 @@ int run_normals(const NormalsArgs& a, bool crease_given) {
       if (a.offset != 0.0) in.surface += "@" + std::to_string(a.offset);
       in.tessellation = to_string(spec.tessellation);
     }
+    if (a.shuffle) shuffle_order(in, a.seed);
     const ComparisonResult r = run_comparison(in, opt);
     csv += csv_rows(r);
     std::cout << format_table(r);
@@ -162,7 +164,9 @@ CLI::App* add_normals_command(CLI::App& app, std::function<int()>& action) {
   sub->add_option("--tessellation", args->tessellation, "regular or irregular (default)");
   sub->add_option("--resolution", args->resolution, "N: torus 2N x N parameter cells; sphere, ellipsoid N x N cells per cube face (default 100)");
   sub->add_option("--offset", args->offset, "translate the surface by (d, d, d)");
-  sub->add_option("--seed", args->seed, "seed of the irregular tessellation (default 1)");
+  sub->add_option("--seed", args->seed, "seed of the irregular tessellation and of --shuffle (default 1)");
+  sub->add_flag("--shuffle", args->shuffle,
+                "renumber the vertices and reorder the faces at random (seeded by --seed): a mesh with no locality");
   sub->add_option("--weights", args->weights, "schemes: uniform,area,angle,max (openmesh is added unless --no-peer)");
   sub->add_flag("--no-peer", args->no_peer, "leave out the openmesh row");
   sub->add_option("--crease-angle", args->crease_angle, "split normals at edges sharper than this (default 180)");
