@@ -11,6 +11,7 @@
 #endif
 #include <atomic>
 #include <cmath>
+#include <type_traits>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #include <immintrin.h>
@@ -266,28 +267,27 @@ PHONGCL_INLINE void body_unit(double* v, std::size_t n, double* flag) {
   }
 }
 
-using BlockFn = void (*)(const dvec3*, std::size_t, const std::array<std::uint32_t, 3>*, const std::uint32_t*,
-                         std::size_t, std::size_t, FaceBlock&, Coords&);
-using ProductsFn = void (*)(const dvec3*, std::size_t, const std::array<std::uint32_t, 3>*, const std::uint32_t*,
-                            std::size_t, std::size_t, FaceProducts&, Coords&);
+// One block of faces for every layout: FaceBlock (normals and weights) or FaceProducts (corner contributions).
+template <NormalWeighting W, class Out>
+PHONGCL_INLINE void body_faces(std::size_t n, Out& out, const Coords& c) {
+  if constexpr (std::is_same_v<Out, FaceBlock>)
+    body_block<W>(n, out, c);
+  else
+    body_products<W>(n, out, c);
+}
+
+template <class Out>
+using FacesFn = void (*)(const dvec3*, std::size_t, const std::array<std::uint32_t, 3>*, const std::uint32_t*,
+                         std::size_t, std::size_t, Out&, Coords&);
 using UnitFn = void (*)(double*, std::size_t, double*);
 
 #define PHONGCL_DEFINE_VARIANT(SUFFIX, TARGET, GATHER)                                                            \
-  template <NormalWeighting W>                                                                                    \
-  TARGET void block_##SUFFIX(const dvec3* P, std::size_t nv, const std::array<std::uint32_t, 3>* T,               \
-                             const std::uint32_t* ids, std::size_t first, std::size_t n, FaceBlock& out,          \
-                             Coords& c) {                                                                         \
+  template <NormalWeighting W, class Out>                                                                         \
+  TARGET void faces_##SUFFIX(const dvec3* P, std::size_t nv, const std::array<std::uint32_t, 3>* T,               \
+                             const std::uint32_t* ids, std::size_t first, std::size_t n, Out& out, Coords& c) {   \
     GATHER(P, nv, T, ids, first, n, c);                                                                           \
     range_test(n, c);                                                                                             \
-    body_block<W>(n, out, c);                                                                                     \
-  }                                                                                                               \
-  template <NormalWeighting W>                                                                                    \
-  TARGET void products_##SUFFIX(const dvec3* P, std::size_t nv, const std::array<std::uint32_t, 3>* T,            \
-                                const std::uint32_t* ids, std::size_t first, std::size_t n, FaceProducts& out,    \
-                                Coords& c) {                                                                      \
-    GATHER(P, nv, T, ids, first, n, c);                                                                           \
-    range_test(n, c);                                                                                             \
-    body_products<W>(n, out, c);                                                                                  \
+    body_faces<W>(n, out, c);                                                                                     \
   }                                                                                                               \
   TARGET void unit_##SUFFIX(double* v, std::size_t n, double* flag) { body_unit(v, n, flag); }
 
@@ -298,18 +298,20 @@ PHONGCL_DEFINE_VARIANT(v256, PHONGCL_TARGET_256, gather_plain)
 #endif
 
 struct Dispatch {
-  BlockFn block[4];
-  ProductsFn products[4];
+  FacesFn<FaceBlock> block[4];
+  FacesFn<FaceProducts> products[4];
   UnitFn unit;
 };
 
 
 #define PHONGCL_TABLE(SUFFIX)                                                                                       \
   Dispatch {                                                                                                      \
-    {block_##SUFFIX<NormalWeighting::uniform>, block_##SUFFIX<NormalWeighting::area>,                             \
-     block_##SUFFIX<NormalWeighting::angle>, block_##SUFFIX<NormalWeighting::max>},                               \
-        {products_##SUFFIX<NormalWeighting::uniform>, products_##SUFFIX<NormalWeighting::area>,                   \
-         products_##SUFFIX<NormalWeighting::angle>, products_##SUFFIX<NormalWeighting::max>},                     \
+    {faces_##SUFFIX<NormalWeighting::uniform, FaceBlock>, faces_##SUFFIX<NormalWeighting::area, FaceBlock>,       \
+     faces_##SUFFIX<NormalWeighting::angle, FaceBlock>, faces_##SUFFIX<NormalWeighting::max, FaceBlock>},          \
+        {faces_##SUFFIX<NormalWeighting::uniform, FaceProducts>,                                                  \
+         faces_##SUFFIX<NormalWeighting::area, FaceProducts>,                                                     \
+         faces_##SUFFIX<NormalWeighting::angle, FaceProducts>,                                                    \
+         faces_##SUFFIX<NormalWeighting::max, FaceProducts>},                                                     \
         unit_##SUFFIX                                                                                             \
   }
 
