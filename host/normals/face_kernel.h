@@ -101,7 +101,10 @@ struct FaceResult {
   b2 = e2x * e2x + e2y * e2y + e2z * e2z;
   const bool ok = (cc > degenerate_ratio_sq * a2 * b2) & (cc <= 1.7976931348623157e308);  // NaN and inf fail
   okd = ok ? 1.0 : 0.0;
-  len = std::sqrt(cc * okd + (1.0 - okd));  // cc, or 1 for a degenerate face (cc is finite here)
+  // |c|, or 1 for a degenerate face. A select, not cc * okd + (1 - okd): GCC if-converts that into two square roots
+  // (of cc and of cc * 0 + 1, which it may not fold), and the angle loop then spends 25 more divider cycles per
+  // 8 faces; sqrt(1) folds to 1.
+  len = std::sqrt(ok ? cc : 1.0);
   return ok;
 }
 // The unit normal c * inv (inv = 1 / |c|), masked by multiplication, not selects: GCC sinks a selected operand's
