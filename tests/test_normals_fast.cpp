@@ -142,8 +142,9 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
   odd.positions.push_back({std::numeric_limits<double>::infinity(), 0, 0});
   odd.triangles.push_back({0, 1, static_cast<std::uint32_t>(odd.positions.size() - 1)});
   ASSERT_GT(odd.positions.size(), base);
-  // The AVX-512 gather loads 32 bytes per vertex and sends each group of 8 faces that uses the last vertex through
-  // the scalar gather: numbered backwards, the torus uses its last vertex in its first faces, among full groups.
+  // The vector gathers load 32 bytes per vertex and send each group of faces (8 for AVX-512, 4 for AVX2) that uses
+  // the last vertex through the scalar gather: numbered backwards, the torus uses its last vertex in its first
+  // faces, among full groups.
   TriMesh backwards = make_surface(torus).mesh;
   const auto last = static_cast<std::uint32_t>(backwards.positions.size() - 1);
   std::reverse(backwards.positions.begin(), backwards.positions.end());
@@ -185,8 +186,8 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
 }
 
 TEST(NormalsFast, FaceLoopsNeverReadPastTheLastVertex) {
-  // The AVX-512 gather loads 32 bytes per vertex (8 past its z): positions that end exactly at a page with no
-  // access (a read past the last vertex would fault), faces using the last vertex in full groups of 8, in a
+  // The vector gathers load 32 bytes per vertex (8 past its z): positions that end exactly at a page with no
+  // access (a read past the last vertex would fault), faces using the last vertex in full groups of 8 and 4, in a
   // group's every slot and in the tail; every clone must run and give face_kernel's results.
   const long page = sysconf(_SC_PAGESIZE);
   void* map = mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);

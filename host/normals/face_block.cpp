@@ -76,11 +76,12 @@ PHONGCL_INLINE void range_test(std::size_t n, Coords& c) {
 }
 
 #if PHONGCL_X86_CLONES
-// The AVX-512 clone's gather of consecutive faces, 8 at a time: each vertex as one 256-bit load (x, y, z and 8
-// bytes of the next vertex, which the transposes drop), two faces per 512-bit register, the edges subtracted there
-// (the same subtractions, so the same bits) and transposed into the structure-of-arrays by 7 permutes per edge:
-// about half the instructions of 9 scalar loads, 6 subtractions and 6 stores per face. The loads reach 8 bytes past
-// a vertex, so the caller uses it only when every index of the block is below the last vertex.
+// The vector clones' gather of consecutive faces: each vertex as one 256-bit load (x, y, z and 8 bytes of the next
+// vertex, which the transposes drop), the edges subtracted there (the same subtractions, so the same bits) and
+// transposed into the structure-of-arrays: about half the instructions of 9 scalar loads, 6 subtractions and 6
+// stores per face. The loads reach 8 bytes past a vertex, so a group of faces that uses the last vertex goes through
+// the scalar gather (one vector max over its indices), as do faces given through a face list.
+// AVX-512: 8 faces a group, two per 512-bit register, 7 permutes per edge.
 PHONGCL_TARGET_512 PHONGCL_INLINE void transpose_edges_512(__m512d e0, __m512d e1, __m512d e2, __m512d e3, double* x,
                                                            double* y, double* z) {
   // e_q = [x y z - | x y z -] of faces 2q and 2q + 1.
@@ -98,11 +99,7 @@ PHONGCL_TARGET_512 PHONGCL_INLINE void transpose_edges_512(__m512d e0, __m512d e
 PHONGCL_TARGET_512 PHONGCL_INLINE void gather_512(const dvec3* P, std::size_t vertices,
                                                   const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
                                                   std::size_t first, std::size_t n, Coords& c) {
-  if (ids) {
-    gather(P, T, ids, first, n, c);
-    return;
-  }
-  if (vertices < 2) {
+  if (ids || vertices < 2) {
     gather(P, T, ids, first, n, c);
     return;
   }
@@ -138,8 +135,54 @@ PHONGCL_TARGET_512 PHONGCL_INLINE void gather_512(const dvec3* P, std::size_t ve
   gather(P, T, nullptr, first + i, n - i, c, i);
 }
 #pragma GCC diagnostic pop
+
+// AVX2: 4 faces a group, one per 256-bit register, 7 shuffles per edge.
+PHONGCL_TARGET_256 PHONGCL_INLINE void transpose_edges_256(__m256d e0, __m256d e1, __m256d e2, __m256d e3, double* x,
+                                                           double* y, double* z) {
+  // e_q = [x y z -] of face q.
+  const __m256d xz01 = _mm256_unpacklo_pd(e0, e1), y01 = _mm256_unpackhi_pd(e0, e1);  // x0 x1 z0 z1, y0 y1 - -
+  const __m256d xz23 = _mm256_unpacklo_pd(e2, e3), y23 = _mm256_unpackhi_pd(e2, e3);
+  _mm256_store_pd(x, _mm256_permute2f128_pd(xz01, xz23, 0x20));
+  _mm256_store_pd(y, _mm256_permute2f128_pd(y01, y23, 0x20));
+  _mm256_store_pd(z, _mm256_permute2f128_pd(xz01, xz23, 0x31));
+}
+PHONGCL_TARGET_256 PHONGCL_INLINE void gather_256(const dvec3* P, std::size_t vertices,
+                                                  const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
+                                                  std::size_t first, std::size_t n, Coords& c) {
+  if (ids || vertices < 2) {
+    gather(P, T, ids, first, n, c);
+    return;
+  }
+  const std::uint32_t* t = T[first].data();
+  const __m256i last = _mm256_set1_epi32(static_cast<int>(vertices - 1));
+  const double* base = &P[0].x;
+  const auto at = [base](std::uint32_t v) PHONGCL_TARGET_256 { return _mm256_loadu_pd(base + 3 * std::size_t(v)); };
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const std::uint32_t* f = t + 3 * i;
+    // The 12 indices against the last vertex: max(top, last) == top where top >= last.
+    const __m256i top = _mm256_max_epu32(
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(f)),
+        _mm256_zextsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(f + 8))));
+    if (_mm256_movemask_epi8(_mm256_cmpeq_epi32(_mm256_max_epu32(top, last), top)) != 0) [[unlikely]] {
+      gather(P, T, nullptr, first + i, 4, c, i);
+      continue;
+    }
+#define PHONGCL_EDGES(q)                                                                                            \
+  const __m256d p0_##q = at(f[3 * q]);                                                                              \
+  const __m256d e1_##q = _mm256_sub_pd(at(f[3 * q + 1]), p0_##q), e2_##q = _mm256_sub_pd(at(f[3 * q + 2]), p0_##q);
+    PHONGCL_EDGES(0)
+    PHONGCL_EDGES(1)
+    PHONGCL_EDGES(2)
+    PHONGCL_EDGES(3)
+#undef PHONGCL_EDGES
+    transpose_edges_256(e1_0, e1_1, e1_2, e1_3, c.e1x + i, c.e1y + i, c.e1z + i);
+    transpose_edges_256(e2_0, e2_1, e2_2, e2_3, c.e2x + i, c.e2y + i, c.e2z + i);
+  }
+  gather(P, T, nullptr, first + i, n - i, c, i);
+}
 #endif
-// The plain gather for the baseline and AVX2 clones.
+// The plain gather for the baseline clone.
 PHONGCL_INLINE void gather_plain(const dvec3* P, std::size_t, const std::array<std::uint32_t, 3>* T,
                                  const std::uint32_t* ids, std::size_t first, std::size_t n, Coords& c) {
   gather(P, T, ids, first, n, c);
@@ -294,7 +337,7 @@ using UnitFn = void (*)(double*, std::size_t, double*);
 PHONGCL_DEFINE_VARIANT(base, , gather_plain)
 #if PHONGCL_X86_CLONES
 PHONGCL_DEFINE_VARIANT(v512, PHONGCL_TARGET_512, gather_512)
-PHONGCL_DEFINE_VARIANT(v256, PHONGCL_TARGET_256, gather_plain)
+PHONGCL_DEFINE_VARIANT(v256, PHONGCL_TARGET_256, gather_256)
 #endif
 
 struct Dispatch {
