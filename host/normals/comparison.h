@@ -28,9 +28,9 @@ struct ComparisonInput {
 };
 
 // Renumbers the vertices and reorders the faces by seeded random permutations (Fisher-Yates on SplitMix64; each face
-// keeps its corner order, so its orientation; true normals, colours and file normals follow their vertices) and appends " shuffled" to
-// the tessellation: the same mesh in the memory order of one with no locality. The speed of every row depends on
-// that order, OpenMesh's circulators far more than the face loops (docs/NORMALS.md "Speed").
+// keeps its corner order, so its orientation; true normals, colours and file normals follow their vertices) and
+// appends " shuffled" to the tessellation: the same mesh in the memory order of one with no locality. The speed of
+// every row depends on that order, OpenMesh's circulators far more than the face loops (docs/NORMALS.md "Speed").
 void shuffle_order(ComparisonInput& input, std::uint64_t seed);
 
 struct ComparisonOptions {

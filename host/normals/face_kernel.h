@@ -249,7 +249,9 @@ inline FaceResult face_kernel(NormalWeighting w, const dvec3& p0, const dvec3& p
 // Faces [first, first + count) (count <= face_block_size; 128 keeps a block's arrays in L1) of a triangle list,
 // as structure-of-arrays: normal, weights, degenerate flag. Gathers the coordinates, runs face_core over the block
 // in a loop the compiler vectorises (AVX-512 or AVX2 where the CPU has it, no FMA: the same bits as the scalar
-// kernel), then redoes faces outside the direct range with face_kernel. Defined in normals/face_block.cpp.
+// kernel), then redoes faces outside the direct range with face_kernel. `vertices` is the number of positions (the
+// vector clones load 32 bytes per vertex, so faces that use the last one take the scalar gather). Defined in
+// normals/face_block.cpp.
 inline constexpr std::size_t face_block_size = 128;
 struct FaceBlock {
   alignas(64) double nx[face_block_size], ny[face_block_size], nz[face_block_size];
