@@ -65,6 +65,14 @@ class Cli : public ::testing::Test {
   std::string render_args(const fs::path& scene_file) {
     return "render " + scene_file.string() + " -o " + (dir_ / "out.png").string();
   }
+  // Rendering scene_file is bad input: exit code 3, a message containing `named` (the file or the JSON path), no
+  // output file.
+  void expect_bad_input(const fs::path& scene_file, const std::string& named) {
+    const CliRun r = run(render_args(scene_file));
+    EXPECT_EQ(r.code, 3) << r.output;
+    EXPECT_NE(r.output.find(named), std::string::npos) << r.output;
+    expect_no_output();
+  }
   fs::path dir_;
 };
 
@@ -110,44 +118,29 @@ TEST_F(Cli, UnknownKeyNamesJsonPath) {
 
 TEST_F(Cli, MissingMeshNamesFile) {
   const auto f = write("bad.json", scene(R"({"mesh": "nowhere.off", "material": "m"})"));
-  const CliRun r = run(render_args(f));
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_NE(r.output.find("nowhere.off"), std::string::npos) << r.output;
-  expect_no_output();
+  expect_bad_input(f, "nowhere.off");
 }
 
 TEST_F(Cli, MalformedOffNamesFile) {
   write("broken.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 x\n");
   const auto f = write("bad.json", scene(R"({"mesh": "broken.off", "material": "m"})"));
-  const CliRun r = run(render_args(f));
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_NE(r.output.find("broken.off"), std::string::npos) << r.output;
-  expect_no_output();
+  expect_bad_input(f, "broken.off");
 }
 
 TEST_F(Cli, EmptyMeshIsAnError) {
   write("empty.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
   const auto f = write("bad.json", scene(R"({"mesh": "empty.off", "material": "m"})"));
-  const CliRun r = run(render_args(f));
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_NE(r.output.find("empty.off"), std::string::npos) << r.output;
-  expect_no_output();
+  expect_bad_input(f, "empty.off");
 }
 
 TEST_F(Cli, NegativeShininessNamesJsonPath) {
   const auto f = write("bad.json", scene(sphere, R"({"m": {"kd": [1, 1, 1], "shininess": -4}})"));
-  const CliRun r = run(render_args(f));
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_NE(r.output.find("/materials/m/shininess"), std::string::npos) << r.output;
-  expect_no_output();
+  expect_bad_input(f, "/materials/m/shininess");
 }
 
 TEST_F(Cli, ZeroSizeImage) {
   const auto f = write("bad.json", scene(sphere, R"({"m": {"kd": [1, 1, 1]}})", R"("width": 0, "height": 12)"));
-  const CliRun r = run(render_args(f));
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_NE(r.output.find("/camera/width"), std::string::npos) << r.output;
-  expect_no_output();
+  expect_bad_input(f, "/camera/width");
   // The same through the command line is a usage error.
   const auto g = write("ok.json", scene(sphere));
   const CliRun u = run(render_args(g) + " --width 0");

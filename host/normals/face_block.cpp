@@ -80,7 +80,7 @@ PHONGCL_INLINE void range_test(std::size_t n, Coords& c) {
 // vertex, which the transposes drop), the edges subtracted there (the same subtractions, so the same bits) and
 // transposed into the structure-of-arrays: about half the instructions of 9 scalar loads, 6 subtractions and 6
 // stores per face. The loads reach 8 bytes past a vertex, so a group of faces that uses the last vertex goes through
-// the scalar gather (one vector max over its indices), as do faces given through a face list.
+// the scalar gather (one vector max over its indices); faces given through a face list never come here.
 // AVX-512: 8 faces a group, two per 512-bit register, 7 permutes per edge.
 PHONGCL_TARGET_512 PHONGCL_INLINE void transpose_edges_512(__m512d e0, __m512d e1, __m512d e2, __m512d e3, double* x,
                                                            double* y, double* z) {
@@ -97,12 +97,8 @@ PHONGCL_TARGET_512 PHONGCL_INLINE void transpose_edges_512(__m512d e0, __m512d e
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 PHONGCL_TARGET_512 PHONGCL_INLINE void gather_512(const dvec3* P, std::size_t vertices,
-                                                  const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
-                                                  std::size_t first, std::size_t n, Coords& c) {
-  if (ids || vertices < 2) {
-    gather(P, T, ids, first, n, c);
-    return;
-  }
+                                                  const std::array<std::uint32_t, 3>* T, std::size_t first,
+                                                  std::size_t n, Coords& c) {
   const std::uint32_t* t = T[first].data();
   const __m512i last = _mm512_set1_epi32(static_cast<int>(vertices - 1));
   const double* base = &P[0].x;
@@ -147,12 +143,8 @@ PHONGCL_TARGET_256 PHONGCL_INLINE void transpose_edges_256(__m256d e0, __m256d e
   _mm256_store_pd(z, _mm256_permute2f128_pd(xz01, xz23, 0x31));
 }
 PHONGCL_TARGET_256 PHONGCL_INLINE void gather_256(const dvec3* P, std::size_t vertices,
-                                                  const std::array<std::uint32_t, 3>* T, const std::uint32_t* ids,
-                                                  std::size_t first, std::size_t n, Coords& c) {
-  if (ids || vertices < 2) {
-    gather(P, T, ids, first, n, c);
-    return;
-  }
+                                                  const std::array<std::uint32_t, 3>* T, std::size_t first,
+                                                  std::size_t n, Coords& c) {
   const std::uint32_t* t = T[first].data();
   const __m256i last = _mm256_set1_epi32(static_cast<int>(vertices - 1));
   const double* base = &P[0].x;
@@ -182,10 +174,10 @@ PHONGCL_TARGET_256 PHONGCL_INLINE void gather_256(const dvec3* P, std::size_t ve
   gather(P, T, nullptr, first + i, n - i, c, i);
 }
 #endif
-// The plain gather for the baseline clone.
+// The baseline clone's gather of consecutive faces: the plain one.
 PHONGCL_INLINE void gather_plain(const dvec3* P, std::size_t, const std::array<std::uint32_t, 3>* T,
-                                 const std::uint32_t* ids, std::size_t first, std::size_t n, Coords& c) {
-  gather(P, T, ids, first, n, c);
+                                 std::size_t first, std::size_t n, Coords& c) {
+  gather(P, T, nullptr, first, n, c);
 }
 
 // The weighted normals w_k * n of face i's three corners, in FaceProducts' layout.
@@ -328,7 +320,10 @@ using UnitFn = void (*)(double*, std::size_t, double*);
   template <NormalWeighting W, class Out>                                                                         \
   TARGET void faces_##SUFFIX(const dvec3* P, std::size_t nv, const std::array<std::uint32_t, 3>* T,               \
                              const std::uint32_t* ids, std::size_t first, std::size_t n, Out& out, Coords& c) {   \
-    GATHER(P, nv, T, ids, first, n, c);                                                                           \
+    if (ids || nv < 2)                                                                                            \
+      gather(P, T, ids, first, n, c); /* a face list, or no vertex to read past */                                \
+    else                                                                                                          \
+      GATHER(P, nv, T, first, n, c);                                                                              \
     range_test(n, c);                                                                                             \
     body_faces<W>(n, out, c);                                                                                     \
   }                                                                                                               \
