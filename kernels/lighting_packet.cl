@@ -63,28 +63,34 @@ inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global 
     scale = select(scale, scale / r2, LF(PCL_LF_INVERSE_SQUARE) != 0.0f);
 #if PHONGCL_SHADOWS
     if (any(active)) {
-      RayPacket pk;
+      /* Each lane starts on the side of the surface its light is on; the lanes of each side form one packet with
+         one origin (packet_triangle's shared-origin form), so a chunk whose lights straddle the plane of Ng traces
+         two packets. */
       int16 front = (Ng.x * lx + Ng.y * ly + Ng.z * lz) >= 0.0f;
-      pk.ox = select((float16)(origin_back.x), (float16)(origin_front.x), front);
-      pk.oy = select((float16)(origin_back.y), (float16)(origin_front.y), front);
-      pk.oz = select((float16)(origin_back.z), (float16)(origin_front.z), front);
-      /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or the
-         unit direction to infinity for directional lights. */
-      pk.dx = LF(PCL_LF_PX) - pk.ox;
-      pk.dy = LF(PCL_LF_PY) - pk.oy;
-      pk.dz = LF(PCL_LF_PZ) - pk.oz;
-      pk.tmax = (float16)(1.0f - 1e-4f);
-#if PHONGCL_HAS_DIRECTIONAL
-      pk.dx = select(pk.dx, lx, directional);
-      pk.dy = select(pk.dy, ly, directional);
-      pk.dz = select(pk.dz, lz, directional);
-      pk.tmax = select(pk.tmax, (float16)(INFINITY), directional);
-#endif
-      pk.ix = 1.0f / pk.dx;
-      pk.iy = 1.0f / pk.dy;
-      pk.iz = 1.0f / pk.dz;
       rays += count_lanes(active);
-      active &= ~packet_occluded(nodes, tri_verts, &pk, active);
+      int16 sides[2] = {active & front, active & ~front};
+      float3 origins[2] = {origin_front, origin_back};
+      for (int side = 0; side < 2; ++side) {
+        if (!any(sides[side])) continue;
+        RayPacket pk;
+        pk.o = origins[side];
+        /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or
+           the unit direction to infinity for directional lights. */
+        pk.dx = LF(PCL_LF_PX) - pk.o.x;
+        pk.dy = LF(PCL_LF_PY) - pk.o.y;
+        pk.dz = LF(PCL_LF_PZ) - pk.o.z;
+        pk.tmax = (float16)(1.0f - 1e-4f);
+#if PHONGCL_HAS_DIRECTIONAL
+        pk.dx = select(pk.dx, lx, directional);
+        pk.dy = select(pk.dy, ly, directional);
+        pk.dz = select(pk.dz, lz, directional);
+        pk.tmax = select(pk.tmax, (float16)(INFINITY), directional);
+#endif
+        pk.ix = safe_rcp(pk.dx);
+        pk.iy = safe_rcp(pk.dy);
+        pk.iz = safe_rcp(pk.dz);
+        active &= ~packet_occluded(nodes, tri_verts, &pk, sides[side]);
+      }
     }
 #endif
     float16 diffuse = k * scale;

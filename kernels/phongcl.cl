@@ -14,6 +14,9 @@
 #include "traverse_packet.cl"
 #include "lighting_packet.cl"
 
+#define PHONGCL_LANE_BITS \
+  ((int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768))
+
 /* The light loop: 16 samples per packet (PHONGCL_PACKETS=1) or one at a time (the scalar variant, kept for
    kernel experiments: `phongcl bench kernels`). */
 #if PHONGCL_PACKETS
@@ -248,4 +251,50 @@ __kernel void trace_rays_brute(__global const float4* tri_verts, uint tri_count,
   closest[i] = best_tri == 0xffffffffu ? (float4)(-1.0f, as_float(best_tri), 0.0f, 0.0f)
                                        : (float4)(best, as_float(best_tri), 0.0f, 0.0f);
   any[i] = (uint)hit_any;
+}
+
+/* Test and bench hooks: shadow packets given by the host (bench/cpu_lighting.h's ShadowPacket). Packet p:
+   origins[p] (xyz; w: the live-lane mask, as the bits of a uint), lanes[16 p + i] = (d, tmax) of lane i. */
+inline RayPacket host_packet(__global const float4* origins, __global const float4* lanes, uint p, int16* alive) {
+  float4 o = origins[p];
+  RayPacket pk;
+  pk.o = o.xyz;
+  __global const float* l = (__global const float*)(lanes + 16 * p);
+  float16 a = vload16(0, l), b = vload16(1, l), c = vload16(2, l), d = vload16(3, l);
+  pk.dx = (float16)(a.s048c, b.s048c, c.s048c, d.s048c);
+  pk.dy = (float16)(a.s159d, b.s159d, c.s159d, d.s159d);
+  pk.dz = (float16)(a.s26ae, b.s26ae, c.s26ae, d.s26ae);
+  pk.tmax = (float16)(a.s37bf, b.s37bf, c.s37bf, d.s37bf);
+  pk.ix = safe_rcp(pk.dx);
+  pk.iy = safe_rcp(pk.dy);
+  pk.iz = safe_rcp(pk.dz);
+  *alive = ((int16)(as_int(o.w)) & PHONGCL_LANE_BITS) != 0;
+  return pk;
+}
+
+/* The bits (1 << lane) of the true lanes of a mask. */
+inline uint lane_mask(int16 m) { return (uint)or_lanes(m & PHONGCL_LANE_BITS); }
+
+/* blocked[p]: the mask of packet p's lanes that the shipping BVH any-hit traversal finds blocked. */
+__kernel void occluded_packets(__global const PclBvhNode* nodes, __global const float4* tri_verts,
+                               __global const float4* origins, __global const float4* lanes, uint count,
+                               __global uint* blocked) {
+  uint p = get_global_id(0);
+  if (p >= count) return;
+  int16 alive;
+  RayPacket pk = host_packet(origins, lanes, p, &alive);
+  blocked[p] = lane_mask(packet_occluded(nodes, tri_verts, &pk, alive));
+}
+
+/* The same by a loop over every triangle with the shipping packet triangle test (the traversal's brute force). */
+__kernel void occluded_packets_brute(__global const float4* tri_verts, uint tri_count, __global const float4* origins,
+                                     __global const float4* lanes, uint count, __global uint* blocked) {
+  uint p = get_global_id(0);
+  if (p >= count) return;
+  int16 alive;
+  RayPacket pk = host_packet(origins, lanes, p, &alive);
+  int16 hit = (int16)(0);
+  for (uint k = 0; k < tri_count; ++k)
+    hit |= packet_triangle(&pk, tri_verts[3 * k], tri_verts[3 * k + 1], tri_verts[3 * k + 2], alive);
+  blocked[p] = lane_mask(hit);
 }

@@ -7,43 +7,69 @@
    antisymmetric), so a ray cannot slip between them: watertight. */
 
 typedef struct {
-  float16 ox, oy, oz;  /* per-lane origin (front or back offset point) */
+  float3 o;            /* the one origin of every lane (the front or the back offset point of one shading point) */
   float16 dx, dy, dz;  /* unnormalised direction: light - origin, or the unit direction for directional lights */
-  float16 ix, iy, iz;  /* 1 / d */
+  float16 ix, iy, iz;  /* safe_rcp(d): for the box tests only */
   float16 tmax;
 } RayPacket;
 
+/* min and max as a compare and a select: one vminps / vmaxps each on x86, where fmin/fmax (NaN-aware: the other
+   operand wins) take three instructions. The box test never sees a NaN (safe_rcp: no 0 * inf), so they agree. */
+inline float16 min16(float16 a, float16 b) { return select(b, a, a < b); }
+inline float16 max16(float16 a, float16 b) { return select(b, a, a > b); }
+
+/* 1 / d for the box tests, with |d| raised to at least 2^-90 (sign kept), as Embree's rcp_safe: a direction
+   component of 0 gives a slab distance of +-2^90 |b - o| (or exactly 0 on the slab's plane) instead of inf or
+   NaN, which keeps the test conservative without NaN-aware min and max (finite below 2^37 scene units). */
+inline float16 safe_rcp(float16 d) {
+  return 1.0f / select(d, copysign((float16)(0x1p-90f), d), fabs(d) < 0x1p-90f);
+}
+
 /* Lanes of `alive` (int16 masks: -1 true) that enter the box with 0 <= t <= tmax. */
 inline int16 packet_box(const RayPacket* r, __global const PclBvhNode* n, int16 alive) {
-  float16 t0x = ((float16)(n->bmin[0]) - r->ox) * r->ix, t1x = ((float16)(n->bmax[0]) - r->ox) * r->ix;
-  float16 t0y = ((float16)(n->bmin[1]) - r->oy) * r->iy, t1y = ((float16)(n->bmax[1]) - r->oy) * r->iy;
-  float16 t0z = ((float16)(n->bmin[2]) - r->oz) * r->iz, t1z = ((float16)(n->bmax[2]) - r->oz) * r->iz;
-  float16 enter = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), (float16)(0.0f)));
-  float16 leave = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmin(fmax(t0z, t1z), r->tmax));
+  /* The slab offsets are the same for every lane (one origin): computed once, broadcast. */
+  float16 t0x = (float16)(n->bmin[0] - r->o.x) * r->ix, t1x = (float16)(n->bmax[0] - r->o.x) * r->ix;
+  float16 t0y = (float16)(n->bmin[1] - r->o.y) * r->iy, t1y = (float16)(n->bmax[1] - r->o.y) * r->iy;
+  float16 t0z = (float16)(n->bmin[2] - r->o.z) * r->iz, t1z = (float16)(n->bmax[2] - r->o.z) * r->iz;
+  float16 enter = max16(max16(min16(t0x, t1x), min16(t0y, t1y)), max16(min16(t0z, t1z), (float16)(0.0f)));
+  float16 leave = min16(min16(max16(t0x, t1x), max16(t0y, t1y)), min16(max16(t0z, t1z), r->tmax));
   /* Conservative by 2^-19 relative on both ends, as intersect_box(): rounding never culls a box the ray touches. */
   return alive & (enter - fabs(enter) * 0x1p-19f <= leave + fabs(leave) * 0x1p-19f);
 }
 
-/* Lanes of `alive` whose ray hits the triangle with 0 < t < tmax. */
+/* OR of the lanes of a mask of 0 / small bit values: one horizontal reduction answers several any() at once. */
+inline int or_lanes(int16 m) {
+  int8 h8 = m.lo | m.hi;
+  int4 h4 = h8.lo | h8.hi;
+  int2 h2 = h4.lo | h4.hi;
+  return h2.x | h2.y;
+}
+
+/* Lanes of `alive` whose ray hits the triangle with 0 < t < tmax. Every lane shares the origin, so everything that
+   depends on the vertices and the origin alone (the origin-relative vertices, the edges and edge sums, their cross
+   products, the plane normal and its distance) is computed once per triangle; only the dot products with each
+   lane's direction run 16 wide. The operations and their order are those of the per-lane form, so every lane's
+   answer is bit for bit what it was with the origin in each lane (no contraction: FP_CONTRACT is off). */
 inline int16 packet_triangle(const RayPacket* r, float4 a, float4 b, float4 c, int16 alive) {
-  float16 v0x = (float16)(a.x) - r->ox, v0y = (float16)(a.y) - r->oy, v0z = (float16)(a.z) - r->oz;
-  float16 v1x = (float16)(b.x) - r->ox, v1y = (float16)(b.y) - r->oy, v1z = (float16)(b.z) - r->oz;
-  float16 v2x = (float16)(c.x) - r->ox, v2y = (float16)(c.y) - r->oy, v2z = (float16)(c.z) - r->oz;
+  float3 v0 = a.xyz - r->o, v1 = b.xyz - r->o, v2 = c.xyz - r->o;
   /* Edges and edge sums; U, V, W are the edge functions dot(cross(e, s), d) of edges v2v0, v0v1, v1v2. */
-  float16 e0x = v2x - v0x, e0y = v2y - v0y, e0z = v2z - v0z, s0x = v2x + v0x, s0y = v2y + v0y, s0z = v2z + v0z;
-  float16 e1x = v0x - v1x, e1y = v0y - v1y, e1z = v0z - v1z, s1x = v0x + v1x, s1y = v0y + v1y, s1z = v0z + v1z;
-  float16 e2x = v1x - v2x, e2y = v1y - v2y, e2z = v1z - v2z, s2x = v1x + v2x, s2y = v1y + v2y, s2z = v1z + v2z;
-  float16 U = (e0y * s0z - e0z * s0y) * r->dx + (e0z * s0x - e0x * s0z) * r->dy + (e0x * s0y - e0y * s0x) * r->dz;
-  float16 V = (e1y * s1z - e1z * s1y) * r->dx + (e1z * s1x - e1x * s1z) * r->dy + (e1x * s1y - e1y * s1x) * r->dz;
-  float16 W = (e2y * s2z - e2z * s2y) * r->dx + (e2z * s2x - e2x * s2z) * r->dy + (e2x * s2y - e2y * s2x) * r->dz;
+  float3 e0 = v2 - v0, s0 = v2 + v0;
+  float3 e1 = v0 - v1, s1 = v0 + v1;
+  float3 e2 = v1 - v2, s2 = v1 + v2;
+  float3 c0 = e0.yzx * s0.zxy - e0.zxy * s0.yzx;
+  float3 c1 = e1.yzx * s1.zxy - e1.zxy * s1.yzx;
+  float3 c2 = e2.yzx * s2.zxy - e2.zxy * s2.yzx;
+  float16 U = c0.x * r->dx + c0.y * r->dy + c0.z * r->dz;
+  float16 V = c1.x * r->dx + c1.y * r->dy + c1.z * r->dz;
+  float16 W = c2.x * r->dx + c2.y * r->dy + c2.z * r->dz;
   int16 inside = (fmin(fmin(U, V), W) >= 0.0f) | (fmax(fmax(U, V), W) <= 0.0f);
   alive &= inside;
   if (!any(alive)) return alive;
   /* Plane distance with the geometric normal Ng = e1 x e0 (unnormalised; the sign cancels in T / den). */
-  float16 nx = e1y * e0z - e1z * e0y, ny = e1z * e0x - e1x * e0z, nz = e1x * e0y - e1y * e0x;
-  float16 den = nx * r->dx + ny * r->dy + nz * r->dz;
-  float16 T = nx * v0x + ny * v0y + nz * v0z;
-  float16 sT = select(T, -T, den < 0.0f);
+  float3 ng = e1.yzx * e0.zxy - e1.zxy * e0.yzx;
+  float16 den = ng.x * r->dx + ng.y * r->dy + ng.z * r->dz;
+  float T = ng.x * v0.x + ng.y * v0.y + ng.z * v0.z;
+  float16 sT = select((float16)(T), (float16)(-T), den < 0.0f);
   float16 aden = fabs(den);
   return alive & (den != 0.0f) & (sT > 0.0f) & (sT < r->tmax * aden);
 }
@@ -68,8 +94,9 @@ inline int16 packet_occluded(__global const PclBvhNode* nodes, __global const fl
       if (!any(alive)) return blocked;
     } else {
       uint c0 = n->first, c1 = n->first + 1u;
-      int h0 = any(packet_box(r, &nodes[c0], alive));
-      int h1 = any(packet_box(r, &nodes[c1], alive));
+      /* Both children's any() from one reduction: bit 0 child c0, bit 1 child c1. */
+      int h = or_lanes((packet_box(r, &nodes[c0], alive) & 1) | (packet_box(r, &nodes[c1], alive) & 2));
+      int h0 = h & 1, h1 = h & 2;
       if (h0 && h1) { stack[sp++] = c1; node = c0; continue; }
       if (h0) { node = c0; continue; }
       if (h1) { node = c1; continue; }
