@@ -19,6 +19,8 @@ find_package(OpenImageIO REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Embree 3 (Debian's libembree-dev) is optional: the CPU peers of `phongcl bench` (bench/embree_peer.h).
+find_package(embree 3 QUIET)
 
 # Debian 12's OpenImageIO target lists /usr/include/opencv4, which does not exist: drop it (DESIGN.md).
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -57,6 +59,14 @@ target_compile_definitions(phongcl_core PUBLIC
 target_compile_options(phongcl_core PUBLIC -Wall -Wextra -fno-math-errno)
 target_link_libraries(phongcl_core PUBLIC OpenCL::OpenCL glm::glm OpenMeshCore OpenMeshTools
                       OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+
+if(embree_FOUND)
+  target_link_libraries(phongcl_core PUBLIC embree)
+  target_compile_definitions(phongcl_core PUBLIC PHONGCL_HAVE_EMBREE=1)
+  message(STATUS "phongcl: Embree ${embree_VERSION} found: bench --peer embree, embree-render")
+else()
+  message(STATUS "phongcl: Embree 3 not found: bench --peer is unavailable (install libembree-dev)")
+endif()
 
 add_executable(phongcl host/main.cpp)
 target_link_libraries(phongcl PRIVATE phongcl_core)

@@ -125,8 +125,8 @@ int run_render(const RenderArgs& a, const std::string& command) {
 }
 
 struct BenchArgs {
-  std::string scene, variants = "packets,scalar", json, csv, platform, device;
-  int width = 0, height = 0, repeat = 5;
+  std::string scene, variants = "packets,scalar", peers, json, csv, platform, device;
+  int width = 0, height = 0, repeat = 5, threads = 0;
   long long samples = 0;
 };
 
@@ -145,13 +145,14 @@ int run_bench(const BenchArgs& a) {
   const auto variants = parse_variants(a.variants);
   PreparedScene prepared = prepare_scene(a.scene, ov);
   ClRenderer renderer(DeviceSelection{a.platform, a.device});
-  const auto rows = run_kernel_bench(renderer, prepared, variants, a.repeat);
+  const BenchPeers peers = parse_peers(a.peers, a.threads);
+  const BenchReport report = run_kernel_bench(renderer, prepared, variants, a.repeat, peers);
   std::printf("%s: %dx%d, %zu triangles, %zu point lights, %d repetitions (interleaved), device %s\n",
               a.scene.c_str(), prepared.scene.camera.width, prepared.scene.camera.height,
               prepared.geometry.triangles.size(), prepared.lights.samples.size(), a.repeat,
               renderer.device_name().c_str());
-  std::fputs(bench_table(rows).c_str(), stdout);
-  write_outputs(a.json, bench_json(rows, a.scene, renderer.device_name()), a.csv, bench_csv(rows));
+  std::fputs(bench_table(report).c_str(), stdout);
+  write_outputs(a.json, bench_json(report, a.scene, renderer.device_name()), a.csv, bench_csv(report));
   return exit_ok;
 }
 
@@ -234,6 +235,10 @@ int run(int argc, char** argv) {
   bench->add_option("--width", ba.width, "override the camera width");
   bench->add_option("--height", ba.height, "override the camera height");
   bench->add_option("--samples", ba.samples, "override the sample count of area and volume lights");
+  bench->add_option("--peer", ba.peers,
+                    "comma list: embree-render (the image rendered on the CPU with Embree), embree (the kernel's "
+                    "shadow rays traced alone by Embree and by the kernel)");
+  bench->add_option("--threads", ba.threads, "threads of the Embree peers (default: every hardware thread)");
   bench->add_option("--json", ba.json, "write the table as JSON");
   bench->add_option("--csv", ba.csv, "write the table as CSV");
   bench->add_option("--platform", ba.platform, "OpenCL platform: index or name substring");

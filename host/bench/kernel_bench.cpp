@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "bench/embree_peer.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 
@@ -38,40 +40,107 @@ std::vector<BenchVariant> parse_variants(const std::string& list) {
   return out;
 }
 
-std::vector<BenchRow> run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
-                                       const std::vector<BenchVariant>& variants, int repeat) {
-  std::vector<BenchRow> rows(variants.size());
+BenchPeers parse_peers(const std::string& list, int threads) {
+  BenchPeers p;
+  p.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item == "embree-render") p.embree_render = true;
+    else if (item == "embree") p.embree_rays = true;
+    else if (!item.empty()) throw UsageError("--peer: unknown peer '" + item + "' (expected embree, embree-render)");
+  }
+  if ((p.embree_render || p.embree_rays) && !embree_available())
+    throw UsageError("--peer " + list + ": this phongcl was built without Embree (install libembree-dev, rebuild)");
+  return p;
+}
+
+namespace {
+double median_of(std::vector<double> s) {
+  std::sort(s.begin(), s.end());
+  return s.size() % 2 ? s[s.size() / 2] : 0.5 * (s[s.size() / 2 - 1] + s[s.size() / 2]);
+}
+}  // namespace
+
+BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
+                             const std::vector<BenchVariant>& requested, int repeat, const BenchPeers& peers) {
+  BenchReport report;
+  report.peer_threads = peers.threads;
+  std::vector<BenchVariant> variants = requested;
+  if (peers.embree_render) {
+    BenchVariant v;
+    v.name = "embree-render";
+    v.embree_render = true;
+    variants.push_back(v);
+  }
+  std::vector<BenchRow>& rows = report.rows;
+  rows.resize(variants.size());
   // One copy of the scene; only the kernel variant's feature switch differs between renders.
   PackedScene packed = scene.packed;
   std::vector<Image> first_images(variants.size());
   for (std::size_t i = 0; i < variants.size(); ++i) {
     rows[i].variant = variants[i];
+    if (variants[i].embree_render) continue;
     packed.features.packets = variants[i].packets;
     rows[i].build_seconds = renderer.prepare(packed.features);
   }
+  std::vector<PclHit> hits;
+  if (peers.embree_rays) {
+    packed.features.packets = true;
+    hits = renderer.primary_hits(packed, LaunchOptions{});
+    for (const char* name : {"kernel packets", "embree rtcOccluded16", "embree rtcOccluded1M"}) {
+      RayRow r;
+      r.name = name;
+      report.ray_rows.push_back(r);
+    }
+  }
   // Interleaved repetitions (A B A B ...) so that drift in the machine's load hits every variant alike. Round -1 is
   // an untimed warm-up: PoCL compiles each kernel for its local size at the first launch (0.2-0.4 s).
-  for (int rep = -1; rep < repeat; ++rep)
+  for (int rep = -1; rep < repeat; ++rep) {
     for (std::size_t i = 0; i < variants.size(); ++i) {
       throw_if_interrupted();
-      LaunchOptions opt;
-      opt.local_x = variants[i].local_x;
-      opt.local_y = variants[i].local_y;
-      RenderStats st;
-      packed.features.packets = variants[i].packets;
-      Image img = renderer.render(packed, opt, st);
+      Image img;
+      double seconds = 0;
+      if (variants[i].embree_render) {
+        EmbreeRender er = embree_render(scene.packed, peers.threads);
+        img = std::move(er.image);
+        seconds = er.seconds;
+        rows[i].primary_rays = er.primary_rays;
+        rows[i].shadow_rays = er.shadow_rays;
+      } else {
+        LaunchOptions opt;
+        opt.local_x = variants[i].local_x;
+        opt.local_y = variants[i].local_y;
+        RenderStats st;
+        packed.features.packets = variants[i].packets;
+        img = renderer.render(packed, opt, st);
+        seconds = st.seconds.render;
+        rows[i].primary_rays = st.primary_rays;
+        rows[i].shadow_rays = st.shadow_rays;
+      }
       if (rep < 0) {
         first_images[i] = std::move(img);
         continue;
       }
-      rows[i].render_seconds.push_back(st.seconds.render);
-      rows[i].primary_rays = st.primary_rays;
-      rows[i].shadow_rays = st.shadow_rays;
+      rows[i].render_seconds.push_back(seconds);
     }
+    if (peers.embree_rays && rep >= 0) {
+      throw_if_interrupted();
+      packed.features.packets = true;
+      const ShadowRayTiming t = embree_shadow_rays(renderer, packed, hits, peers.threads);
+      const double secs[3] = {t.kernel_seconds, t.embree16_seconds, t.embree1m_seconds};
+      const std::uint64_t disagree[3] = {0, t.disagree16, t.disagree1m};
+      for (int k = 0; k < 3; ++k) {
+        report.ray_rows[k].seconds.push_back(secs[k]);
+        report.ray_rows[k].rays = t.rays;
+        report.ray_rows[k].disagree = disagree[k];
+      }
+      report.ray_packets = t.packets;
+      report.rays_blocked = t.blocked;
+    }
+  }
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    auto s = rows[i].render_seconds;
-    std::sort(s.begin(), s.end());
-    rows[i].median_seconds = s.size() % 2 ? s[s.size() / 2] : 0.5 * (s[s.size() / 2 - 1] + s[s.size() / 2]);
+    rows[i].median_seconds = median_of(rows[i].render_seconds);
     rows[i].mrays_per_second = (rows[i].primary_rays + rows[i].shadow_rays) / rows[i].median_seconds * 1e-6;
     rows[i].ratio_to_first = rows[0].median_seconds / rows[i].median_seconds;
     double m = 0;
@@ -79,33 +148,56 @@ std::vector<BenchRow> run_kernel_bench(ClRenderer& renderer, const PreparedScene
       m = std::max(m, static_cast<double>(std::fabs(first_images[i].rgb[k] - first_images[0].rgb[k])));
     rows[i].max_abs_vs_first = m;
   }
-  return rows;
+  for (auto& r : report.ray_rows) {
+    r.median_seconds = median_of(r.seconds);
+    r.mrays_per_second = r.rays / r.median_seconds * 1e-6;
+    r.ratio_to_kernel = r.median_seconds / report.ray_rows[0].median_seconds;
+  }
+  return report;
 }
 
-std::string bench_table(const std::vector<BenchRow>& rows) {
+std::string bench_table(const BenchReport& report) {
   std::ostringstream o;
   char line[256];
   std::snprintf(line, sizeof line, "%-18s %10s %10s %10s %8s %12s %12s\n", "variant", "median_s", "min_s", "Mrays/s",
                 "speedup", "shadow_rays", "max|d|");
   o << line;
-  for (const auto& r : rows) {
+  for (const auto& r : report.rows) {
     const double mn = *std::min_element(r.render_seconds.begin(), r.render_seconds.end());
     std::snprintf(line, sizeof line, "%-18s %10.4f %10.4f %10.2f %8.2f %12llu %12.3g\n", r.variant.name.c_str(),
                   r.median_seconds, mn, r.mrays_per_second, r.ratio_to_first,
                   static_cast<unsigned long long>(r.shadow_rays), r.max_abs_vs_first);
     o << line;
   }
+  if (!report.ray_rows.empty()) {
+    std::snprintf(line, sizeof line, "\nshadow rays alone: %llu rays in %llu packets of <= 16, %llu blocked (kernel), %d threads\n",
+                  static_cast<unsigned long long>(report.ray_rows[0].rays),
+                  static_cast<unsigned long long>(report.ray_packets),
+                  static_cast<unsigned long long>(report.rays_blocked), report.peer_threads);
+    o << line;
+    std::snprintf(line, sizeof line, "%-22s %10s %10s %10s %12s %12s\n", "tracer", "median_s", "min_s", "Mrays/s",
+                  "s/kernel_s", "disagree");
+    o << line;
+    for (const auto& r : report.ray_rows) {
+      const double mn = *std::min_element(r.seconds.begin(), r.seconds.end());
+      std::snprintf(line, sizeof line, "%-22s %10.4f %10.4f %10.2f %12.3f %12llu\n", r.name.c_str(), r.median_seconds,
+                    mn, r.mrays_per_second, r.ratio_to_kernel, static_cast<unsigned long long>(r.disagree));
+      o << line;
+    }
+  }
   return o.str();
 }
 
-std::string bench_json(const std::vector<BenchRow>& rows, const std::string& scene, const std::string& device) {
+std::string bench_json(const BenchReport& report, const std::string& scene, const std::string& device) {
   nlohmann::json j;
   j["scene"] = scene;
   j["device"] = device;
   j["version"] = {{"phongcl", PHONGCL_VERSION}, {"commit", PHONGCL_GIT_COMMIT}};
-  for (const auto& r : rows)
+  j["peer_threads"] = report.peer_threads;
+  for (const auto& r : report.rows)
     j["variants"].push_back({{"name", r.variant.name},
                              {"packets", r.variant.packets},
+                             {"embree_render", r.variant.embree_render},
                              {"local_size", {r.variant.local_x, r.variant.local_y}},
                              {"render_seconds", r.render_seconds},
                              {"median_seconds", r.median_seconds},
@@ -115,17 +207,32 @@ std::string bench_json(const std::vector<BenchRow>& rows, const std::string& sce
                              {"primary_rays", r.primary_rays},
                              {"shadow_rays", r.shadow_rays},
                              {"max_abs_vs_first", r.max_abs_vs_first}});
+  for (const auto& r : report.ray_rows)
+    j["shadow_rays_alone"].push_back({{"tracer", r.name},
+                                      {"seconds", r.seconds},
+                                      {"median_seconds", r.median_seconds},
+                                      {"mrays_per_second", r.mrays_per_second},
+                                      {"seconds_vs_kernel", r.ratio_to_kernel},
+                                      {"rays", r.rays},
+                                      {"disagree_with_kernel", r.disagree}});
+  if (!report.ray_rows.empty()) {
+    j["ray_packets"] = report.ray_packets;
+    j["rays_blocked"] = report.rays_blocked;
+  }
   return j.dump(2) + "\n";
 }
 
-std::string bench_csv(const std::vector<BenchRow>& rows) {
+std::string bench_csv(const BenchReport& report) {
   std::ostringstream o;
   o << "variant,packets,local_x,local_y,median_seconds,mrays_per_second,speedup_vs_first,shadow_rays,"
        "max_abs_vs_first\n";
-  for (const auto& r : rows)
+  for (const auto& r : report.rows)
     o << r.variant.name << ',' << r.variant.packets << ',' << r.variant.local_x << ',' << r.variant.local_y << ','
       << r.median_seconds << ',' << r.mrays_per_second << ',' << r.ratio_to_first << ',' << r.shadow_rays << ','
       << r.max_abs_vs_first << '\n';
+  for (const auto& r : report.ray_rows)
+    o << "rays:" << r.name << ",,,," << r.median_seconds << ',' << r.mrays_per_second << ',' << 1.0 / r.ratio_to_kernel
+      << ',' << r.rays << ',' << r.disagree << '\n';
   return o.str();
 }
 

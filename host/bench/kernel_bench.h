@@ -2,6 +2,7 @@
 // to the first variant), with each variant's image checked against the first, so a faster variant that changes
 // the picture shows up in the same table. Writes the table as JSON and CSV.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@ struct BenchVariant {
   std::string name;
   bool packets = true;
   int local_x = 8, local_y = 8;
+  bool embree_render = false;  // the Embree CPU renderer (bench/embree_peer.h), not a kernel variant
 };
 
 struct BenchRow {
@@ -27,11 +29,33 @@ struct BenchRow {
 // Parses "packets,scalar,packets@16x16" style lists: NAME[@WxH], NAME one of packets, scalar.
 std::vector<BenchVariant> parse_variants(const std::string& list);
 
-std::vector<BenchRow> run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
-                                       const std::vector<BenchVariant>& variants, int repeat);
+// The peers of --peer: embree-render (a row of the render table) and embree (shadow rays alone, a second table).
+struct BenchPeers {
+  bool embree_render = false, embree_rays = false;
+  int threads = 0;  // 0: every hardware thread (PoCL's CPU device uses them all)
+};
+BenchPeers parse_peers(const std::string& list, int threads);
 
-std::string bench_table(const std::vector<BenchRow>& rows);
-std::string bench_json(const std::vector<BenchRow>& rows, const std::string& scene, const std::string& device);
-std::string bench_csv(const std::vector<BenchRow>& rows);
+// The shadow rays of the image traced alone (bench/embree_peer.h): the packet kernel and Embree on the same rays.
+struct RayRow {
+  std::string name;
+  std::vector<double> seconds;
+  double median_seconds = 0, mrays_per_second = 0, ratio_to_kernel = 1;
+  std::uint64_t rays = 0, disagree = 0;
+};
+
+struct BenchReport {
+  std::vector<BenchRow> rows;
+  std::vector<RayRow> ray_rows;  // empty without --peer embree
+  std::uint64_t ray_packets = 0, rays_blocked = 0;
+  int peer_threads = 0;
+};
+
+BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
+                             const std::vector<BenchVariant>& variants, int repeat, const BenchPeers& peers = {});
+
+std::string bench_table(const BenchReport& report);
+std::string bench_json(const BenchReport& report, const std::string& scene, const std::string& device);
+std::string bench_csv(const BenchReport& report);
 
 }  // namespace phongcl

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <type_traits>
 #include <unistd.h>
 
 #include "cl/cl_error.h"
@@ -166,124 +167,136 @@ double ClRenderer::prepare(const KernelFeatures& features) {
   return seconds_since(t0);
 }
 
+namespace {
+
+// Kernel arguments bound in the order of the kernel's parameter list, written once per launch site: buffers by
+// handle, everything else (scalars, vectors, PclCamera) by value.
+inline void set_arg(cl::Kernel& k, cl_uint i, const cl::Buffer& b) { k.setArg(i, b); }
+template <class T>
+void set_arg(cl::Kernel& k, cl_uint i, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  k.setArg(i, sizeof(T), &v);
+}
+template <class... Args>
+cl::Kernel bind(const cl::Program& program, const char* name, const Args&... args) {
+  cl::Kernel k(program, name);
+  cl_uint i = 0;
+  (set_arg(k, i++, args), ...);
+  return k;
+}
+
+// The scene's device buffers: only what the kernel variant reads gets data (the rest a one-element placeholder).
+struct DeviceScene {
+  cl::Buffer nodes, tri_verts, tris, objects, positions, normals, colors, lights, light_soa, gouraud_slot,
+      gouraud_light;
+  cl_uint light_count = 0, light_chunks = 0;
+  cl_float4 ambient{}, background{};
+
+  DeviceScene(const cl::Context& ctx, const PackedScene& s)
+      : nodes(make_buffer(ctx, s.nodes)),
+        tri_verts(make_buffer(ctx, s.tri_verts)),
+        tris(make_buffer(ctx, s.triangles)),
+        objects(make_buffer(ctx, s.objects)),
+        positions(make_buffer(ctx, s.positions)),
+        normals(make_buffer(ctx, s.normals)),
+        colors(make_buffer(ctx, s.colors)),
+        lights(make_buffer(ctx, s.features.packets ? std::vector<PclLight>{} : s.lights)),
+        light_soa(make_buffer(ctx, s.features.packets ? s.light_soa : std::vector<float>{})),
+        gouraud_slot(make_buffer(ctx, s.gouraud_slot)),
+        gouraud_light(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * std::max<std::size_t>(1, 2 * s.gouraud_vertices.size())),
+        light_count(static_cast<cl_uint>(s.lights.size())),
+        light_chunks(static_cast<cl_uint>(s.light_chunks)),
+        ambient{{s.ambient.x, s.ambient.y, s.ambient.z, 0.0f}},
+        background{{s.background.x, s.background.y, s.background.z, 0.0f}} {}
+};
+
+// The image is rendered in bands of rows: the hit buffer, the colour buffer and the ray counts hold one band, so
+// memory stays O(band) even at 16384 x 16384 (80 bytes of hit record per pixel would be 21 GB there).
+struct BandBuffers {
+  std::size_t rows = 0, pixels = 0;
+  cl::Buffer hits, image, rays;
+  BandBuffers(const cl::Context& ctx, const PackedScene& s, const LaunchOptions& opt) {
+    rows = round_up(std::max<std::size_t>(1, opt.band_rows), opt.local_y);
+    pixels = s.camera.width * std::min(rows, round_up(s.camera.height, opt.local_y));
+    hits = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(PclHit) * pixels);
+    image = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * pixels);
+    rays = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * pixels);
+  }
+};
+
+// Stage: gouraud vertex lighting, once per render (nothing without gouraud objects). Returns its shadow rays.
+std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const cl::Program& prog,
+                            const PackedScene& s, DeviceScene& d) {
+  const std::size_t ng = s.gouraud_vertices.size();
+  if (ng == 0) return 0;
+  cl::Buffer list = make_buffer(ctx, s.gouraud_vertices);
+  cl::Buffer object = make_buffer(ctx, s.gouraud_vertex_object);
+  cl::Buffer rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * ng);
+  const cl_float4 eye4 = {{s.camera.eye[0], s.camera.eye[1], s.camera.eye[2], 0.0f}};
+  cl::Kernel k = bind(prog, "gouraud_vertices", eye4, list, static_cast<cl_uint>(ng), d.positions, d.normals,
+                      d.colors, object, d.objects, d.nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
+                      d.light_chunks, d.gouraud_light, rays);
+  const std::size_t local = 64;
+  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(ng, local)), cl::NDRange(local));
+  std::vector<cl_uint> r(ng);
+  q.enqueueReadBuffer(rays, CL_TRUE, 0, sizeof(cl_uint) * ng, r.data());
+  std::uint64_t total = 0;
+  for (auto v : r) total += v;
+  return total;
+}
+
+// Stage: primary hits of rows [row0, row0 + rows) into the band's hit buffer.
+cl::Event primary_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const DeviceScene& d,
+                        const BandBuffers& band, std::size_t row0, std::size_t rows, const LaunchOptions& opt) {
+  cl::Kernel k = bind(prog, "primary_hits", s.camera, static_cast<cl_uint>(row0), d.nodes, d.tri_verts, d.tris,
+                      d.objects, d.normals, band.hits);
+  cl::Event e;
+  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(s.camera.width, opt.local_x), round_up(rows, opt.local_y)),
+                         cl::NDRange(opt.local_x, opt.local_y), nullptr, &e);
+  return e;
+}
+
+// Stage: shading of the band's hits into its colour and ray-count buffers.
+cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const DeviceScene& d,
+                      const BandBuffers& band, std::size_t row0, std::size_t rows, const LaunchOptions& opt) {
+  cl::Kernel k = bind(prog, "shade", s.camera, static_cast<cl_uint>(row0), band.hits, d.tris, d.objects, d.positions,
+                      d.normals, d.colors, d.nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
+                      d.light_chunks, d.gouraud_slot, d.gouraud_light, d.ambient, d.background, band.image,
+                      band.rays);
+  cl::Event e;
+  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(s.camera.width, opt.local_x), round_up(rows, opt.local_y)),
+                         cl::NDRange(opt.local_x, opt.local_y), nullptr, &e);
+  return e;
+}
+
+}  // namespace
+
 Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderStats& stats) {
   prepare(s.features);
   return cl_guard([&] {
     const cl::Context& ctx = impl_->context;
     cl::CommandQueue& q = impl_->queue;
-    cl::Program& prog = *impl_->current;
+    const cl::Program& prog = *impl_->current;
     const std::size_t W = s.camera.width, H = s.camera.height, npix = W * H;
-    const std::size_t lx = opt.local_x, ly = opt.local_y;
-
-    cl::Buffer nodes = make_buffer(ctx, s.nodes);
-    cl::Buffer tri_verts = make_buffer(ctx, s.tri_verts);
-    cl::Buffer tris = make_buffer(ctx, s.triangles);
-    cl::Buffer objects = make_buffer(ctx, s.objects);
-    cl::Buffer positions = make_buffer(ctx, s.positions);
-    cl::Buffer normals = make_buffer(ctx, s.normals);
-    cl::Buffer colors = make_buffer(ctx, s.colors);
-    // Only the light layout the kernel variant reads is uploaded (the other gets a one-element placeholder).
-    cl::Buffer lights = make_buffer(ctx, s.features.packets ? std::vector<PclLight>{} : s.lights);
-    cl::Buffer light_soa = make_buffer(ctx, s.features.packets ? s.light_soa : std::vector<float>{});
-    // The image is rendered in bands of rows: the hit buffer, the colour buffer and the ray counts hold one band,
-    // so memory stays O(band) even at 16384 x 16384 (80 bytes of hit record per pixel would be 21 GB there).
-    const std::size_t band = round_up(std::max<std::size_t>(1, opt.band_rows), ly);
-    const std::size_t band_pixels = W * std::min(band, round_up(H, ly));
-    cl::Buffer hits(ctx, CL_MEM_READ_WRITE, sizeof(PclHit) * band_pixels);
-    cl::Buffer image(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * band_pixels);
-    cl::Buffer pixel_rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * band_pixels);
-    const cl_uint light_count = static_cast<cl_uint>(s.lights.size());
-    cl_float4 ambient = {{s.ambient.x, s.ambient.y, s.ambient.z, 0.0f}};
-    cl_float4 background = {{s.background.x, s.background.y, s.background.z, 0.0f}};
+    DeviceScene d(ctx, s);
+    BandBuffers band(ctx, s, opt);
 
     auto t_render = Clock::now();
-    // Stage 1 (per band): primary hits.
-    cl::Kernel primary(prog, "primary_hits");
-    primary.setArg(0, sizeof(PclCamera), &s.camera);
-    primary.setArg(2, nodes);
-    primary.setArg(3, tri_verts);
-    primary.setArg(4, tris);
-    primary.setArg(5, objects);
-    primary.setArg(6, normals);
-    primary.setArg(7, hits);
-
-    // Stage 2 (once): gouraud vertex lighting.
-    const std::size_t ng = s.gouraud_vertices.size();
-    cl::Buffer gslot = make_buffer(ctx, s.gouraud_slot);
-    cl::Buffer glight(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * std::max<std::size_t>(1, 2 * ng));
-    std::uint64_t shadow_rays = 0;
-    if (ng > 0) {
-      cl::Buffer glist = make_buffer(ctx, s.gouraud_vertices);
-      cl::Buffer gobj = make_buffer(ctx, s.gouraud_vertex_object);
-      cl::Buffer grays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * ng);
-      cl::Kernel gk(prog, "gouraud_vertices");
-      cl_float4 eye4 = {{s.camera.eye[0], s.camera.eye[1], s.camera.eye[2], 0.0f}};
-      int a = 0;
-      gk.setArg(a++, eye4);
-      gk.setArg(a++, glist);
-      gk.setArg(a++, static_cast<cl_uint>(ng));
-      gk.setArg(a++, positions);
-      gk.setArg(a++, normals);
-      gk.setArg(a++, colors);
-      gk.setArg(a++, gobj);
-      gk.setArg(a++, objects);
-      gk.setArg(a++, nodes);
-      gk.setArg(a++, tri_verts);
-      gk.setArg(a++, lights);
-      gk.setArg(a++, light_count);
-      gk.setArg(a++, light_soa);
-      gk.setArg(a++, static_cast<cl_uint>(s.light_chunks));
-      gk.setArg(a++, glight);
-      gk.setArg(a++, grays);
-      const std::size_t local = 64;
-      q.enqueueNDRangeKernel(gk, cl::NullRange, cl::NDRange(round_up(ng, local)), cl::NDRange(local));
-      std::vector<cl_uint> r(ng);
-      q.enqueueReadBuffer(grays, CL_TRUE, 0, sizeof(cl_uint) * ng, r.data());
-      for (auto v : r) shadow_rays += v;
-    }
-
-    // Stage 3 (per band): shading.
-    cl::Kernel shade(prog, "shade");
-    int a = 0;
-    shade.setArg(a++, sizeof(PclCamera), &s.camera);
-    const int row_arg = a++;
-    shade.setArg(a++, hits);
-    shade.setArg(a++, tris);
-    shade.setArg(a++, objects);
-    shade.setArg(a++, positions);
-    shade.setArg(a++, normals);
-    shade.setArg(a++, colors);
-    shade.setArg(a++, nodes);
-    shade.setArg(a++, tri_verts);
-    shade.setArg(a++, lights);
-    shade.setArg(a++, light_count);
-    shade.setArg(a++, light_soa);
-    shade.setArg(a++, static_cast<cl_uint>(s.light_chunks));
-    shade.setArg(a++, gslot);
-    shade.setArg(a++, glight);
-    shade.setArg(a++, ambient);
-    shade.setArg(a++, background);
-    shade.setArg(a++, image);
-    shade.setArg(a++, pixel_rays);
-
+    std::uint64_t shadow_rays = gouraud_stage(ctx, q, prog, s, d);
     Image out(static_cast<int>(W), static_cast<int>(H));
     std::uint64_t nonfinite = 0;
-    std::vector<cl_float4> pixels(band_pixels);
-    std::vector<cl_uint> rays(band_pixels);
+    std::vector<cl_float4> pixels(band.pixels);
+    std::vector<cl_uint> rays(band.pixels);
     const bool tty = opt.progress && isatty(STDERR_FILENO);
     bool progress_shown = false;
-    for (std::size_t row0 = 0; row0 < H; row0 += band) {
+    for (std::size_t row0 = 0; row0 < H; row0 += band.rows) {
       throw_if_interrupted();
-      const std::size_t rows = std::min(band, H - row0);
-      const cl::NDRange global(round_up(W, lx), round_up(rows, ly)), local(lx, ly);
-      primary.setArg(1, static_cast<cl_uint>(row0));
-      shade.setArg(row_arg, static_cast<cl_uint>(row0));
-      cl::Event ep, es;
-      q.enqueueNDRangeKernel(primary, cl::NullRange, global, local, nullptr, &ep);
-      q.enqueueNDRangeKernel(shade, cl::NullRange, global, local, nullptr, &es);
+      const std::size_t rows = std::min(band.rows, H - row0);
+      cl::Event ep = primary_stage(q, prog, s, d, band, row0, rows, opt);
+      cl::Event es = shade_stage(q, prog, s, d, band, row0, rows, opt);
       const std::size_t n = W * rows;
-      q.enqueueReadBuffer(image, CL_TRUE, 0, sizeof(cl_float4) * n, pixels.data());
-      q.enqueueReadBuffer(pixel_rays, CL_TRUE, 0, sizeof(cl_uint) * n, rays.data());
+      q.enqueueReadBuffer(band.image, CL_TRUE, 0, sizeof(cl_float4) * n, pixels.data());
+      q.enqueueReadBuffer(band.rays, CL_TRUE, 0, sizeof(cl_uint) * n, rays.data());
       stats.stage_seconds_primary.push_back(event_seconds(ep));
       stats.stage_seconds_shade.push_back(event_seconds(es));
       for (std::size_t i = 0; i < n; ++i) {
@@ -311,6 +324,49 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     stats.primary_rays = npix;
     stats.nonfinite_pixels = nonfinite;
     return out;
+  });
+}
+
+std::vector<PclHit> ClRenderer::primary_hits(const PackedScene& s, const LaunchOptions& opt) {
+  prepare(s.features);
+  return cl_guard([&] {
+    cl::CommandQueue& q = impl_->queue;
+    DeviceScene d(impl_->context, s);
+    BandBuffers band(impl_->context, s, opt);
+    const std::size_t W = s.camera.width, H = s.camera.height;
+    std::vector<PclHit> hits(W * H);
+    for (std::size_t row0 = 0; row0 < H; row0 += band.rows) {
+      const std::size_t rows = std::min(band.rows, H - row0);
+      primary_stage(q, *impl_->current, s, d, band, row0, rows, opt);
+      q.enqueueReadBuffer(band.hits, CL_TRUE, 0, sizeof(PclHit) * W * rows, &hits[row0 * W]);
+    }
+    return hits;
+  });
+}
+
+PacketTrace ClRenderer::occluded_packets(const PackedScene& s, const std::vector<glm::vec4>& origins,
+                                         const std::vector<glm::vec4>& lanes, bool brute_force) {
+  prepare(s.features);
+  return cl_guard([&] {
+    PHONGCL_CHECK(lanes.size() == origins.size() * PCL_PACKET, "occluded_packets: 16 lanes per packet");
+    const std::size_t n = origins.size();
+    cl::Buffer o = make_buffer(impl_->context, origins);
+    cl::Buffer l = make_buffer(impl_->context, lanes);
+    cl::Buffer blocked(impl_->context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * std::max<std::size_t>(n, 1));
+    cl::Buffer tri_verts = make_buffer(impl_->context, s.tri_verts);
+    cl::Buffer nodes = make_buffer(impl_->context, brute_force ? std::vector<PclBvhNode>{} : s.nodes);
+    cl::Kernel k = brute_force
+                       ? bind(*impl_->current, "occluded_packets_brute", tri_verts,
+                              static_cast<cl_uint>(s.tri_verts.size() / 3), o, l, static_cast<cl_uint>(n), blocked)
+                       : bind(*impl_->current, "occluded_packets", nodes, tri_verts, o, l, static_cast<cl_uint>(n), blocked);
+    PacketTrace r;
+    r.blocked.resize(n);
+    if (n == 0) return r;
+    cl::Event e;
+    impl_->queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, 64)), cl::NDRange(64), nullptr, &e);
+    impl_->queue.enqueueReadBuffer(blocked, CL_TRUE, 0, sizeof(cl_uint) * n, r.blocked.data());
+    r.seconds = event_seconds(e);
+    return r;
   });
 }
 

@@ -37,6 +37,12 @@ struct TraceResult {
   std::vector<std::uint8_t> any;
 };
 
+// Blocked lanes of host-given shadow packets, one mask (bit i: lane i) per packet, and the kernel's seconds.
+struct PacketTrace {
+  std::vector<std::uint32_t> blocked;
+  double seconds = 0;
+};
+
 class ClRenderer {
  public:
   explicit ClRenderer(const DeviceSelection& selection = {},
@@ -52,6 +58,13 @@ class ClRenderer {
   // Builds (or fetches from the cache) the program for these features; returns the seconds it took.
   double prepare(const KernelFeatures& features);
   Image render(const PackedScene& scene, const LaunchOptions& options, RenderStats& stats);
+
+  // The primary-hit stage alone, for every pixel (the CPU peers of `bench` shade from the kernel's own hits).
+  std::vector<PclHit> primary_hits(const PackedScene& scene, const LaunchOptions& options);
+  // Shadow packets traced with the shipping packet any-hit kernel (or its loop over every triangle): origins[p] is
+  // xyz and, in w, the bits of the live-lane mask; lanes[16 p + i] is (d, tmax) of lane i (bench/cpu_lighting.h).
+  PacketTrace occluded_packets(const PackedScene& scene, const std::vector<glm::vec4>& origins,
+                               const std::vector<glm::vec4>& lanes, bool brute_force = false);
 
   // Device test hooks.
   std::vector<unsigned> layout_probe();
