@@ -33,8 +33,9 @@ inline int16 packet_box(const RayPacket* r, __global const PclBvhNode* n, int16 
   float16 t0z = (float16)(n->bmin[2] - r->o.z) * r->iz, t1z = (float16)(n->bmax[2] - r->o.z) * r->iz;
   float16 enter = max16(max16(min16(t0x, t1x), min16(t0y, t1y)), max16(min16(t0z, t1z), (float16)(0.0f)));
   float16 leave = min16(min16(max16(t0x, t1x), max16(t0y, t1y)), min16(max16(t0z, t1z), r->tmax));
-  /* Conservative by 2^-19 relative on both ends, as intersect_box(): rounding never culls a box the ray touches. */
-  return alive & (enter - fabs(enter) * 0x1p-19f <= leave + fabs(leave) * 0x1p-19f);
+  /* Conservative by 2^-19 relative on both ends, as intersect_box(): rounding never culls a box the ray touches.
+     enter >= 0, so enter (1 - 2^-19) is its lowered end; a negative leave culls either way (enter >= 0). */
+  return alive & (enter * (1.0f - 0x1p-19f) <= leave * (1.0f + 0x1p-19f));
 }
 
 /* OR of the lanes of a mask of 0 / small bit values: one horizontal reduction answers several any() at once. */
