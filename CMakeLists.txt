@@ -36,6 +36,8 @@ if(NOT PHONGCL_GIT_COMMIT)
   set(PHONGCL_GIT_COMMIT "unknown")
 endif()
 
+configure_file(${CMAKE_SOURCE_DIR}/cmake/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
+
 # Kernel sources are embedded into the binary as strings keyed by their path below kernels/ (DESIGN.md).
 file(GLOB_RECURSE PHONGCL_KERNEL_FILES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
@@ -49,12 +51,11 @@ add_custom_command(
 
 file(GLOB_RECURSE PHONGCL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp)
 list(REMOVE_ITEM PHONGCL_CORE_SOURCES ${CMAKE_SOURCE_DIR}/host/main.cpp)
-add_library(phongcl_core STATIC ${PHONGCL_CORE_SOURCES} ${PHONGCL_EMBED_CPP})
+add_library(phongcl_core STATIC ${PHONGCL_CORE_SOURCES} ${PHONGCL_EMBED_CPP} ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
 target_compile_definitions(phongcl_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=200 CL_HPP_ENABLE_EXCEPTIONS
   GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL _USE_MATH_DEFINES
-  PHONGCL_GIT_COMMIT="${PHONGCL_GIT_COMMIT}" PHONGCL_VERSION="${PROJECT_VERSION}"
   PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(phongcl_core PUBLIC -Wall -Wextra -fno-math-errno)
 target_link_libraries(phongcl_core PUBLIC OpenCL::OpenCL glm::glm OpenMeshCore OpenMeshTools

@@ -22,7 +22,7 @@ inline float16 spot_factor16(float16 cos_cutoff, float16 cos_inner, float16 c) {
 }
 
 /* Same arguments as direct_lighting() (lighting.cl), lights as PCL_LF_* chunks. */
-inline float3 direct_lighting_packet(__global const PclBvhNode* nodes, __global const float4* tri_verts,
+inline float3 direct_lighting_packet(__global const PacketNode* nodes, __global const float4* tri_verts,
                                      __global const float* light_soa, uint chunks, float3 P, float3 N, float3 Ng,
                                      float3 V, float3 origin_front, float3 origin_back, float3 kd, float3 ks,
                                      float shininess, uint* shadow_rays) {

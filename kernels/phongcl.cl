@@ -21,7 +21,7 @@
    kernel experiments: `phongcl bench kernels`). */
 #if PHONGCL_PACKETS
 #define LIGHTING(s, P, N, Ng, V, of, ob, kd, ks, sh, rays) \
-  direct_lighting_packet((s)->nodes, (s)->tri_verts, light_soa, light_chunks, P, N, Ng, V, of, ob, kd, ks, sh, rays)
+  direct_lighting_packet(packet_nodes, (s)->tri_verts, light_soa, light_chunks, P, N, Ng, V, of, ob, kd, ks, sh, rays)
 #else
 #define LIGHTING(s, P, N, Ng, V, of, ob, kd, ks, sh, rays) direct_lighting(s, P, N, Ng, V, of, ob, kd, ks, sh, rays)
 #endif
@@ -86,7 +86,7 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
                                __global const float4* vpos, __global const float4* vnormals,
                                __global const float4* vcolors, __global const uint* vertex_object,
                                __global const PclObject* objects, __global const PclBvhNode* nodes,
-                               __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
+                               __global const PacketNode* packet_nodes, __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
                                __global const float* light_soa, uint light_chunks, __global float4* out,
                                __global uint* shadow_counts) {
   uint i = get_global_id(0);
@@ -122,7 +122,7 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
 __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __global const PclTriangle* tris,
                     __global const PclObject* objects, __global const float4* vpos, __global const float4* vnormals,
                     __global const float4* vcolors, __global const PclBvhNode* nodes,
-                    __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
+                    __global const PacketNode* packet_nodes, __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
                     __global const float* light_soa, uint light_chunks, __global const uint* gouraud_slot, __global const float4* gouraud_light, float4 ambient,
                     float4 background, __global float4* image, __global uint* shadow_counts) {
   uint x = get_global_id(0), y = get_global_id(1) + row0;
@@ -276,7 +276,7 @@ inline RayPacket host_packet(__global const float4* origins, __global const floa
 inline uint lane_mask(int16 m) { return (uint)or_lanes(m & PHONGCL_LANE_BITS); }
 
 /* blocked[p]: the mask of packet p's lanes that the shipping BVH any-hit traversal finds blocked. */
-__kernel void occluded_packets(__global const PclBvhNode* nodes, __global const float4* tri_verts,
+__kernel void occluded_packets(__global const PacketNode* nodes, __global const float4* tri_verts,
                                __global const float4* origins, __global const float4* lanes, uint count,
                                __global uint* blocked) {
   uint p = get_global_id(0);

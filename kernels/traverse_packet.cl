@@ -25,17 +25,21 @@ inline float16 safe_rcp(float16 d) {
   return 1.0f / select(d, copysign((float16)(0x1p-90f), d), fabs(d) < 0x1p-90f);
 }
 
-/* Lanes of `alive` (int16 masks: -1 true) that enter the box with 0 <= t <= tmax. */
-inline int16 packet_box(const RayPacket* r, __global const PclBvhNode* n, int16 alive) {
-  /* The slab offsets are the same for every lane (one origin): computed once, broadcast. */
-  float16 t0x = (float16)(n->bmin[0] - r->o.x) * r->ix, t1x = (float16)(n->bmax[0] - r->o.x) * r->ix;
-  float16 t0y = (float16)(n->bmin[1] - r->o.y) * r->iy, t1y = (float16)(n->bmax[1] - r->o.y) * r->iy;
-  float16 t0z = (float16)(n->bmin[2] - r->o.z) * r->iz, t1z = (float16)(n->bmax[2] - r->o.z) * r->iz;
+/* Lanes of `alive` (int16 masks: -1 true) that enter the box with 0 <= t <= tmax; the box's corners are given
+   relative to the packet's origin (the same for every lane: computed once, broadcast). */
+inline int16 packet_box_rel(const RayPacket* r, float3 lo, float3 hi, int16 alive) {
+  float16 t0x = (float16)(lo.x) * r->ix, t1x = (float16)(hi.x) * r->ix;
+  float16 t0y = (float16)(lo.y) * r->iy, t1y = (float16)(hi.y) * r->iy;
+  float16 t0z = (float16)(lo.z) * r->iz, t1z = (float16)(hi.z) * r->iz;
   float16 enter = max16(max16(min16(t0x, t1x), min16(t0y, t1y)), max16(min16(t0z, t1z), (float16)(0.0f)));
   float16 leave = min16(min16(max16(t0x, t1x), max16(t0y, t1y)), min16(max16(t0z, t1z), r->tmax));
   /* Conservative by 2^-19 relative on both ends, as intersect_box(): rounding never culls a box the ray touches.
      enter >= 0, so enter (1 - 2^-19) is its lowered end; a negative leave culls either way (enter >= 0). */
   return alive & (enter * (1.0f - 0x1p-19f) <= leave * (1.0f + 0x1p-19f));
+}
+
+inline int16 packet_box(const RayPacket* r, __global const PclBvhNode* n, int16 alive) {
+  return packet_box_rel(r, vload3(0, n->bmin) - r->o, vload3(0, n->bmax) - r->o, alive);
 }
 
 /* OR of the lanes of a mask of 0 / small bit values: one horizontal reduction answers several any() at once. */
@@ -75,8 +79,8 @@ inline int16 packet_triangle(const RayPacket* r, float4 a, float4 b, float4 c, i
   return alive & (den != 0.0f) & (sT > 0.0f) & (sT < r->tmax * aden);
 }
 
-/* Lanes of `alive` whose segment is blocked. */
-inline int16 packet_occluded(__global const PclBvhNode* nodes, __global const float4* tri_verts,
+/* Lanes of `alive` whose segment is blocked: binary BVH (PHONGCL_BVH4=0, the bench variant packets-bvh2). */
+inline int16 packet_occluded_bvh2(__global const PclBvhNode* nodes, __global const float4* tri_verts,
                              const RayPacket* r, int16 alive) {
   int16 blocked = (int16)(0);
   uint stack[PHONGCL_STACK_SIZE];
@@ -107,3 +111,64 @@ inline int16 packet_occluded(__global const PclBvhNode* nodes, __global const fl
   }
   return blocked;
 }
+
+
+/* Lanes of `alive` whose segment is blocked: 4-wide BVH (host/bvh/bvh4.h). The four children's corners relative
+   to the origin are float4 operations; each child's box is then tested for the 16 lanes, and one reduction gives
+   all four answers. Hit children are pushed last to first, so they are visited in the tree's order. Stack entries:
+   an inner node's index, or PCL_BVH4_LEAF_BIT | (count - 1) << 27 | first triangle for a leaf (host checks that
+   first < 2^27 and count <= 16). */
+#define PCL_BVH4_LEAF_BIT 0x80000000u
+#define PHONGCL_STACK4_SIZE (3 * PHONGCL_STACK_SIZE + 4)
+
+inline int16 packet_occluded_bvh4(__global const PclBvh4Node* nodes, __global const float4* tri_verts,
+                                  const RayPacket* r, int16 alive) {
+  int16 blocked = (int16)(0);
+  uint stack[PHONGCL_STACK4_SIZE];
+  int sp = 0;
+  stack[sp++] = 0u;
+  while (sp > 0) {
+    uint e = stack[--sp];
+    if (e & PCL_BVH4_LEAF_BIT) {
+      uint first = e & 0x7ffffffu, end = first + ((e >> 27) & 15u) + 1u;
+      for (uint i = first; i < end; ++i) {
+        int16 h = packet_triangle(r, tri_verts[3 * i], tri_verts[3 * i + 1], tri_verts[3 * i + 2], alive);
+        blocked |= h;
+        alive &= ~h;
+      }
+      if (!any(alive)) return blocked;
+      continue;
+    }
+    __global const PclBvh4Node* n = &nodes[e];
+    float4 lx = vload4(0, n->bmin_x) - r->o.x, ly = vload4(0, n->bmin_y) - r->o.y, lz = vload4(0, n->bmin_z) - r->o.z;
+    float4 hx = vload4(0, n->bmax_x) - r->o.x, hy = vload4(0, n->bmax_y) - r->o.y, hz = vload4(0, n->bmax_z) - r->o.z;
+    uint4 count = vload4(0, n->count);
+    int16 m = (int16)(0);
+    if (count.s0 != PCL_BVH4_EMPTY) /* empty only in a tree without triangles */
+      m = packet_box_rel(r, (float3)(lx.s0, ly.s0, lz.s0), (float3)(hx.s0, hy.s0, hz.s0), alive) & 1;
+    if (count.s1 != PCL_BVH4_EMPTY)
+      m |= packet_box_rel(r, (float3)(lx.s1, ly.s1, lz.s1), (float3)(hx.s1, hy.s1, hz.s1), alive) & 2;
+    if (count.s2 != PCL_BVH4_EMPTY)
+      m |= packet_box_rel(r, (float3)(lx.s2, ly.s2, lz.s2), (float3)(hx.s2, hy.s2, hz.s2), alive) & 4;
+    if (count.s3 != PCL_BVH4_EMPTY)
+      m |= packet_box_rel(r, (float3)(lx.s3, ly.s3, lz.s3), (float3)(hx.s3, hy.s3, hz.s3), alive) & 8;
+    int bits = or_lanes(m);
+    if (bits == 0) continue;
+    uint4 child = vload4(0, n->child);
+    uint4 entry = select(child, PCL_BVH4_LEAF_BIT | ((count - 1u) << 27) | child, count != 0u);
+    if (bits & 8) stack[sp++] = entry.s3;
+    if (bits & 4) stack[sp++] = entry.s2;
+    if (bits & 2) stack[sp++] = entry.s1;
+    if (bits & 1) stack[sp++] = entry.s0;
+  }
+  return blocked;
+}
+
+/* The traversal the packet kernels use, and its node type. */
+#if PHONGCL_BVH4
+typedef PclBvh4Node PacketNode;
+#define packet_occluded packet_occluded_bvh4
+#else
+typedef PclBvhNode PacketNode;
+#define packet_occluded packet_occluded_bvh2
+#endif

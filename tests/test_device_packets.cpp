@@ -1,14 +1,15 @@
-// The shipping packet any-hit traversal (kernels/traverse_packet.cl, 16 shadow rays from one origin) equals a loop
-// over every triangle with the same packet triangle test, for 10,000 rays per mesh aimed at triangle interiors,
-// edges and vertices, with random live-lane masks and finite and infinite t ranges; rays aimed at a closed mesh or
-// at the edges of a planar grid never slip through (watertight: the edge functions of a shared edge are exactly
-// negated, which needs FP_CONTRACT off). DESIGN.md "Tests: Differential / Robustness".
+// The shipping packet any-hit traversals (kernels/traverse_packet.cl: 16 shadow rays from one origin, over the
+// 4-wide and the binary BVH) equal a loop over every triangle with the same packet triangle test, for 10,000 rays
+// per mesh aimed at triangle interiors, edges and vertices, with random live-lane masks and finite and infinite t
+// ranges; rays aimed at a closed mesh or at the edges of a planar grid never slip through (watertight: the edge
+// functions of a shared edge are exactly negated, which needs FP_CONTRACT off). DESIGN.md "Tests: Differential".
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
 
 #include "bvh/bvh.h"
+#include "bvh/bvh4.h"
 #include "device_support.h"
 #include "mesh/mesh_io.h"
 #include "scene/shapes.h"
@@ -25,11 +26,13 @@ Tris to_float(const TriMesh& m) {
   return t;
 }
 
-// The scene as the renderer packs it: the BVH and its triangles in leaf order.
-PackedScene packed_triangles(const Tris& tris) {
+// The scene as the renderer packs it: both BVHs and the triangles in leaf order; `bvh4` picks the traversal.
+PackedScene packed_triangles(const Tris& tris, bool bvh4) {
   const Bvh bvh = build_bvh(tris);
   PackedScene s;
   s.nodes = bvh.nodes;
+  s.nodes4 = collapse_bvh4(bvh);
+  s.features.bvh4 = bvh4;
   for (std::uint32_t src : bvh.triangle_order)
     for (int k = 0; k < 3; ++k) s.tri_verts.push_back(glm::vec4(tris[src][k], 0.0f));
   return s;
@@ -112,8 +115,8 @@ struct Comparison {
   int live = 0, blocked = 0, mismatched = 0, interior_through = 0, interior_past = 0;
 };
 
-Comparison compare_with_brute(const Tris& tris, const Packets& p) {
-  const PackedScene s = packed_triangles(tris);
+Comparison compare_with_brute(const Tris& tris, const Packets& p, bool bvh4) {
+  const PackedScene s = packed_triangles(tris, bvh4);
   const PacketTrace bvh = test::device().occluded_packets(s, p.origins, p.lanes);
   const PacketTrace brute = test::device().occluded_packets(s, p.origins, p.lanes, true);
   Comparison c;
@@ -137,8 +140,10 @@ Comparison compare_with_brute(const Tris& tris, const Packets& p) {
 
 void expect_equal_to_brute(const Tris& tris, bool closed, const char* name) {
   const Packets p = aimed_packets(tris, 10000, 5);
-  const Comparison c = compare_with_brute(tris, p);
-  EXPECT_EQ(c.mismatched, 0) << name;
+  for (bool bvh4 : {true, false}) {
+    const Comparison c = compare_with_brute(tris, p, bvh4);
+    EXPECT_EQ(c.mismatched, 0) << name << (bvh4 ? " (4-wide BVH)" : " (binary BVH)");
+    if (!bvh4) continue;
   EXPECT_GT(c.blocked, c.live / 10) << name << ": too few blocked rays to test anything";
   EXPECT_LT(c.blocked, c.live) << name << ": every ray blocked";
   if (closed) {
@@ -146,6 +151,7 @@ void expect_equal_to_brute(const Tris& tris, bool closed, const char* name) {
   }
   std::printf("%s: %zu triangles, %d live rays, %d blocked, %d of %d interior-aimed rays through\n", name,
               tris.size(), c.live, c.blocked, c.interior_through, c.interior_past);
+  }
 }
 
 }  // namespace
@@ -207,7 +213,7 @@ TEST(DevicePackets, NoCracksBetweenCoplanarTriangles) {
       l = glm::vec4(target - o, 1.5f);
     }
   }
-  const PackedScene s = packed_triangles(tris);
+  const PackedScene s = packed_triangles(tris, true);
   const PacketTrace r = test::device().occluded_packets(s, pk.origins, pk.lanes);
   const PacketTrace brute = test::device().occluded_packets(s, pk.origins, pk.lanes, true);
   int brute_through = 0, vertex_aimed = 0, vertex_through = 0;

@@ -11,6 +11,7 @@
 
 #include "bench/embree_peer.h"
 #include "core/error.h"
+#include "core/version.h"
 #include "core/interrupt.h"
 
 namespace phongcl {
@@ -32,8 +33,9 @@ std::vector<BenchVariant> parse_variants(const std::string& list) {
         throw UsageError("--variants: bad local size in '" + item + "' (expected NAME@WxH)");
     }
     if (kind == "packets") v.packets = true;
+    else if (kind == "packets-bvh2") v.bvh4 = false;
     else if (kind == "scalar") v.packets = false;
-    else throw UsageError("--variants: unknown variant '" + kind + "' (expected packets or scalar)");
+    else throw UsageError("--variants: unknown variant '" + kind + "' (expected packets, packets-bvh2 or scalar)");
     out.push_back(v);
   }
   if (out.empty()) throw UsageError("--variants: empty list");
@@ -82,13 +84,16 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
     rows[i].variant = variants[i];
     if (variants[i].embree_render) continue;
     packed.features.packets = variants[i].packets;
+    packed.features.bvh4 = variants[i].bvh4;
     rows[i].build_seconds = renderer.prepare(packed.features);
   }
   std::vector<PclHit> hits;
   if (peers.embree_rays) {
     packed.features.packets = true;
+    packed.features.bvh4 = variants[0].bvh4;
     hits = renderer.primary_hits(packed, LaunchOptions{});
-    for (const char* name : {"kernel packets", "embree rtcOccluded16", "embree rtcOccluded1M"}) {
+    for (std::string name : {"kernel " + variants[0].name, std::string("embree rtcOccluded16"),
+                             std::string("embree rtcOccluded1M")}) {
       RayRow r;
       r.name = name;
       report.ray_rows.push_back(r);
@@ -113,6 +118,7 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
         opt.local_y = variants[i].local_y;
         RenderStats st;
         packed.features.packets = variants[i].packets;
+        packed.features.bvh4 = variants[i].bvh4;
         img = renderer.render(packed, opt, st);
         seconds = st.seconds.render;
         rows[i].primary_rays = st.primary_rays;
@@ -127,6 +133,7 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
     if (peers.embree_rays && rep >= 0) {
       throw_if_interrupted();
       packed.features.packets = true;
+      packed.features.bvh4 = variants[0].bvh4;
       const ShadowRayTiming t = embree_shadow_rays(renderer, packed, hits, peers.threads);
       const double secs[3] = {t.kernel_seconds, t.embree16_seconds, t.embree1m_seconds};
       const std::uint64_t disagree[3] = {0, t.disagree16, t.disagree1m};
@@ -192,7 +199,7 @@ std::string bench_json(const BenchReport& report, const std::string& scene, cons
   nlohmann::json j;
   j["scene"] = scene;
   j["device"] = device;
-  j["version"] = {{"phongcl", PHONGCL_VERSION}, {"commit", PHONGCL_GIT_COMMIT}};
+  j["version"] = {{"phongcl", version_string()}, {"commit", git_commit()}};
   j["peer_threads"] = report.peer_threads;
   for (const auto& r : report.rows)
     j["variants"].push_back({{"name", r.variant.name},

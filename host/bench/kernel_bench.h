@@ -14,6 +14,7 @@ namespace phongcl {
 struct BenchVariant {
   std::string name;
   bool packets = true;
+  bool bvh4 = true;  // packets: the 4-wide BVH (packets) or the binary one (packets-bvh2)
   int local_x = 8, local_y = 8;
   bool embree_render = false;  // the Embree CPU renderer (bench/embree_peer.h), not a kernel variant
 };
@@ -26,7 +27,7 @@ struct BenchRow {
   double max_abs_vs_first = 0;  // largest channel difference from the first variant's image
 };
 
-// Parses "packets,scalar,packets@16x16" style lists: NAME[@WxH], NAME one of packets, scalar.
+// Parses "packets,scalar,packets@16x16" style lists: NAME[@WxH], NAME one of packets, packets-bvh2, scalar.
 std::vector<BenchVariant> parse_variants(const std::string& list);
 
 // The peers of --peer: embree-render (a row of the render table) and embree (shadow rays alone, a second table).

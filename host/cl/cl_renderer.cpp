@@ -187,13 +187,14 @@ cl::Kernel bind(const cl::Program& program, const char* name, const Args&... arg
 
 // The scene's device buffers: only what the kernel variant reads gets data (the rest a one-element placeholder).
 struct DeviceScene {
-  cl::Buffer nodes, tri_verts, tris, objects, positions, normals, colors, lights, light_soa, gouraud_slot,
+  cl::Buffer nodes, packet_nodes, tri_verts, tris, objects, positions, normals, colors, lights, light_soa, gouraud_slot,
       gouraud_light;
   cl_uint light_count = 0, light_chunks = 0;
   cl_float4 ambient{}, background{};
 
   DeviceScene(const cl::Context& ctx, const PackedScene& s)
       : nodes(make_buffer(ctx, s.nodes)),
+        packet_nodes(s.features.packets && s.features.bvh4 ? make_buffer(ctx, s.nodes4) : nodes),
         tri_verts(make_buffer(ctx, s.tri_verts)),
         tris(make_buffer(ctx, s.triangles)),
         objects(make_buffer(ctx, s.objects)),
@@ -234,7 +235,7 @@ std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const c
   cl::Buffer rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * ng);
   const cl_float4 eye4 = {{s.camera.eye[0], s.camera.eye[1], s.camera.eye[2], 0.0f}};
   cl::Kernel k = bind(prog, "gouraud_vertices", eye4, list, static_cast<cl_uint>(ng), d.positions, d.normals,
-                      d.colors, object, d.objects, d.nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
+                      d.colors, object, d.objects, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
                       d.light_chunks, d.gouraud_light, rays);
   const std::size_t local = 64;
   q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(ng, local)), cl::NDRange(local));
@@ -260,7 +261,7 @@ cl::Event primary_stage(cl::CommandQueue& q, const cl::Program& prog, const Pack
 cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const DeviceScene& d,
                       const BandBuffers& band, std::size_t row0, std::size_t rows, const LaunchOptions& opt) {
   cl::Kernel k = bind(prog, "shade", s.camera, static_cast<cl_uint>(row0), band.hits, d.tris, d.objects, d.positions,
-                      d.normals, d.colors, d.nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
+                      d.normals, d.colors, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
                       d.light_chunks, d.gouraud_slot, d.gouraud_light, d.ambient, d.background, band.image,
                       band.rays);
   cl::Event e;
@@ -354,7 +355,9 @@ PacketTrace ClRenderer::occluded_packets(const PackedScene& s, const std::vector
     cl::Buffer l = make_buffer(impl_->context, lanes);
     cl::Buffer blocked(impl_->context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * std::max<std::size_t>(n, 1));
     cl::Buffer tri_verts = make_buffer(impl_->context, s.tri_verts);
-    cl::Buffer nodes = make_buffer(impl_->context, brute_force ? std::vector<PclBvhNode>{} : s.nodes);
+    cl::Buffer nodes = brute_force       ? make_buffer(impl_->context, std::vector<PclBvhNode>{})
+                       : s.features.bvh4 ? make_buffer(impl_->context, s.nodes4)
+                                         : make_buffer(impl_->context, s.nodes);
     cl::Kernel k = brute_force
                        ? bind(*impl_->current, "occluded_packets_brute", tri_verts,
                               static_cast<cl_uint>(s.tri_verts.size() / 3), o, l, static_cast<cl_uint>(n), blocked)

@@ -10,7 +10,7 @@ std::vector<std::string> KernelFeatures::defines() const {
           d("PHONGCL_HAS_DIRECTIONAL", has_directional), d("PHONGCL_HAS_EMITTER", has_emitter),
           d("PHONGCL_VERTEX_COLORS", vertex_colors),     d("PHONGCL_GOURAUD", gouraud),
           d("PHONGCL_PHONG_SHADING", phong_shading),     d("PHONGCL_SPECULAR", specular),
-          d("PHONGCL_PACKETS", packets)};
+          d("PHONGCL_PACKETS", packets),         d("PHONGCL_BVH4", bvh4)};
 }
 
 std::string KernelFeatures::build_options() const {

@@ -19,6 +19,7 @@ struct KernelFeatures {
   bool phong_shading = false;  // some object is phong-shaded (needs interpolated normals)
   bool specular = false;       // some object's material has ks != 0
   bool packets = true;         // kernel variant: 16-light packets (1) or the scalar light loop (0)
+  bool bvh4 = true;            // kernel variant: packets traverse the 4-wide BVH (1) or the binary one (0)
 
   std::vector<std::string> defines() const;  // "PHONGCL_SHADOWS=1", ...
   std::string build_options() const;         // "-D PHONGCL_SHADOWS=1 ..."

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bvh/bvh4.h"
 #include "core/error.h"
 
 namespace phongcl {
@@ -90,6 +91,13 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
   p.camera = pack_camera(scene.camera);
   p.features = scene_features(scene, g, lights);
   p.nodes = bvh.nodes;
+  if (p.features.shadows) {
+    p.nodes4 = collapse_bvh4(bvh);
+    // The packet traversal's leaf stack entries hold the first triangle in 27 bits (kernels/traverse_packet.cl).
+    if (g.triangles.size() >= (std::size_t(1) << 27))
+      throw InputError("scene has " + std::to_string(g.triangles.size()) +
+                       " triangles; the packet kernels take at most 2^27 - 1");
+  }
   PHONGCL_CHECK(bvh.triangle_order.size() == g.triangles.size(), "BVH does not cover every triangle");
 
   p.tri_verts.resize(g.triangles.size() * 3);

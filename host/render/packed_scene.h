@@ -19,7 +19,8 @@ namespace phongcl {
 struct PackedScene {
   PclCamera camera{};
   KernelFeatures features;
-  std::vector<PclBvhNode> nodes;
+  std::vector<PclBvhNode> nodes;       // binary BVH: primary rays, the scalar light loop, packets-bvh2
+  std::vector<PclBvh4Node> nodes4;     // 4-wide BVH of the packet shadow rays (empty without shadows)
   std::vector<glm::vec4> tri_verts;    // 3 per triangle, BVH order
   std::vector<PclTriangle> triangles;  // BVH order
   std::vector<PclObject> objects;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/version.h"
 
 namespace phongcl {
 namespace {
@@ -19,7 +20,7 @@ nlohmann::json error_json(const ImageError& e) {
 std::string stats_json(const StatsReport& r) {
   const RenderStats& s = r.stats;
   nlohmann::json j;
-  j["version"] = {{"phongcl", PHONGCL_VERSION}, {"commit", PHONGCL_GIT_COMMIT}};
+  j["version"] = {{"phongcl", version_string()}, {"commit", git_commit()}};
   j["command"] = r.command;
   j["device"] = s.device;
   j["platform"] = s.platform;

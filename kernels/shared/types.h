@@ -19,6 +19,19 @@ typedef struct {
   pcl_uint count;
 } PclBvhNode; /* 32 bytes */
 
+/* 4-wide BVH node of the packet traversal (host/bvh/bvh4.h collapses the binary tree into it): the boxes of up to
+   four children as structure of arrays, so one float4 operation handles a coordinate of all four. child[k] is an
+   inner node's index (count[k] == 0), the first triangle of a leaf (count[k] > 0 triangles), or nothing
+   (count[k] == PCL_BVH4_EMPTY; used slots come first). */
+typedef struct {
+  float bmin_x[4], bmin_y[4], bmin_z[4];
+  float bmax_x[4], bmax_y[4], bmax_z[4];
+  pcl_uint child[4];
+  pcl_uint count[4];
+} PclBvh4Node; /* 128 bytes */
+
+#define PCL_BVH4_EMPTY 0xffffffffu
+
 /* Per-triangle shading data, in BVH leaf order: render-vertex indices and the object. */
 typedef struct {
   pcl_uint v[3];
