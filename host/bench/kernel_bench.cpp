@@ -34,8 +34,9 @@ std::vector<BenchVariant> parse_variants(const std::string& list) {
     }
     if (kind == "packets") v.packets = true;
     else if (kind == "packets-bvh2") v.bvh4 = false;
+    else if (kind == "packets-noshadow") v.shadows = false;
     else if (kind == "scalar") v.packets = false;
-    else throw UsageError("--variants: unknown variant '" + kind + "' (expected packets, packets-bvh2 or scalar)");
+    else throw UsageError("--variants: unknown variant '" + kind + "' (expected packets, packets-bvh2, packets-noshadow or scalar)");
     out.push_back(v);
   }
   if (out.empty()) throw UsageError("--variants: empty list");
@@ -85,12 +86,14 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
     if (variants[i].embree_render) continue;
     packed.features.packets = variants[i].packets;
     packed.features.bvh4 = variants[i].bvh4;
+    packed.features.shadows = variants[i].shadows && scene.packed.features.shadows;
     rows[i].build_seconds = renderer.prepare(packed.features);
   }
   std::vector<PclHit> hits;
   if (peers.embree_rays) {
     packed.features.packets = true;
     packed.features.bvh4 = variants[0].bvh4;
+    packed.features.shadows = scene.packed.features.shadows;
     hits = renderer.primary_hits(packed, LaunchOptions{});
     for (std::string name : {"kernel " + variants[0].name, std::string("embree rtcOccluded16"),
                              std::string("embree rtcOccluded1M")}) {
@@ -119,6 +122,7 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
         RenderStats st;
         packed.features.packets = variants[i].packets;
         packed.features.bvh4 = variants[i].bvh4;
+        packed.features.shadows = variants[i].shadows && scene.packed.features.shadows;
         img = renderer.render(packed, opt, st);
         seconds = st.seconds.render;
         rows[i].primary_rays = st.primary_rays;
@@ -134,6 +138,7 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
       throw_if_interrupted();
       packed.features.packets = true;
       packed.features.bvh4 = variants[0].bvh4;
+      packed.features.shadows = scene.packed.features.shadows;
       const ShadowRayTiming t = embree_shadow_rays(renderer, packed, hits, peers.threads);
       const double secs[3] = {t.kernel_seconds, t.embree16_seconds, t.embree1m_seconds};
       const std::uint64_t disagree[3] = {0, t.disagree16, t.disagree1m};

@@ -15,6 +15,7 @@ struct BenchVariant {
   std::string name;
   bool packets = true;
   bool bvh4 = true;  // packets: the 4-wide BVH (packets) or the binary one (packets-bvh2)
+  bool shadows = true;  // false: packets-noshadow, the shading alone (no shadow rays; the image differs)
   int local_x = 8, local_y = 8;
   bool embree_render = false;  // the Embree CPU renderer (bench/embree_peer.h), not a kernel variant
 };
@@ -27,7 +28,8 @@ struct BenchRow {
   double max_abs_vs_first = 0;  // largest channel difference from the first variant's image
 };
 
-// Parses "packets,scalar,packets@16x16" style lists: NAME[@WxH], NAME one of packets, packets-bvh2, scalar.
+// Parses "packets,scalar,packets@16x16" style lists: NAME[@WxH], NAME one of packets, packets-bvh2,
+// packets-noshadow, scalar.
 std::vector<BenchVariant> parse_variants(const std::string& list);
 
 // The peers of --peer: embree-render (a row of the render table) and embree (shadow rays alone, a second table).
