@@ -91,12 +91,14 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
   }
   std::vector<PclHit> hits;
   if (peers.embree_rays) {
+    if (variants[0].embree_render || !variants[0].packets || !variants[0].shadows)
+      throw UsageError("--peer embree: the first variant must be a packet variant with shadows (packets...)");
     packed.features.packets = true;
     packed.features.bvh4 = variants[0].bvh4;
     packed.features.shadows = scene.packed.features.shadows;
     hits = renderer.primary_hits(packed, LaunchOptions{});
-    for (std::string name : {"kernel " + variants[0].name, std::string("embree rtcOccluded16"),
-                             std::string("embree rtcOccluded1M")}) {
+    for (const char* name : {"kernel in render", "kernel probe", "embree rtcOccluded16",
+                             "embree rtcOccluded1M"}) {
       RayRow r;
       r.name = name;
       report.ray_rows.push_back(r);
@@ -134,15 +136,25 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
       }
       rows[i].render_seconds.push_back(seconds);
     }
-    if (peers.embree_rays && rep >= 0) {
+    if (peers.embree_rays) {
       throw_if_interrupted();
+      // The first variant's shadow rays as they run inside its render: its render seconds less those of the same
+      // render without shadow rays (the same shading, primary rays and read-back; warmed up in round -1 too).
+      LaunchOptions opt;
+      opt.local_x = variants[0].local_x;
+      opt.local_y = variants[0].local_y;
+      RenderStats st;
       packed.features.packets = true;
       packed.features.bvh4 = variants[0].bvh4;
+      packed.features.shadows = false;
+      renderer.render(packed, opt, st);
+      if (rep < 0) continue;
+      const double in_render = rows[0].render_seconds.back() - st.seconds.render;
       packed.features.shadows = scene.packed.features.shadows;
       const ShadowRayTiming t = embree_shadow_rays(renderer, packed, hits, peers.threads);
-      const double secs[3] = {t.kernel_seconds, t.embree16_seconds, t.embree1m_seconds};
-      const std::uint64_t disagree[3] = {0, t.disagree16, t.disagree1m};
-      for (int k = 0; k < 3; ++k) {
+      const double secs[4] = {in_render, t.kernel_seconds, t.embree16_seconds, t.embree1m_seconds};
+      const std::uint64_t disagree[4] = {0, 0, t.disagree16, t.disagree1m};
+      for (int k = 0; k < 4; ++k) {
         report.ray_rows[k].seconds.push_back(secs[k]);
         report.ray_rows[k].rays = t.rays;
         report.ray_rows[k].disagree = disagree[k];
@@ -163,7 +175,7 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
   for (auto& r : report.ray_rows) {
     r.median_seconds = median_of(r.seconds);
     r.mrays_per_second = r.rays / r.median_seconds * 1e-6;
-    r.ratio_to_kernel = r.median_seconds / report.ray_rows[0].median_seconds;
+    r.ratio_to_kernel = r.median_seconds / report.ray_rows[0].median_seconds;  // against "kernel in render"
   }
   return report;
 }
@@ -182,7 +194,7 @@ std::string bench_table(const BenchReport& report) {
     o << line;
   }
   if (!report.ray_rows.empty()) {
-    std::snprintf(line, sizeof line, "\nshadow rays alone: %llu rays in %llu packets of <= 16, %llu blocked (kernel), %d threads\n",
+    std::snprintf(line, sizeof line, "\nshadow rays: %llu rays in %llu packets of <= 16, %llu blocked (kernel), %d threads\n",
                   static_cast<unsigned long long>(report.ray_rows[0].rays),
                   static_cast<unsigned long long>(report.ray_packets),
                   static_cast<unsigned long long>(report.rays_blocked), report.peer_threads);

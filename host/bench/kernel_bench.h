@@ -39,7 +39,9 @@ struct BenchPeers {
 };
 BenchPeers parse_peers(const std::string& list, int threads);
 
-// The shadow rays of the image traced alone (bench/embree_peer.h): the packet kernel and Embree on the same rays.
+// The shadow rays of the image (bench/embree_peer.h): "kernel in render" (the first variant's render seconds less
+// the same render's without shadow rays), "kernel probe" (the same packets Embree gets, traced by the shipping
+// packet kernel from host buffers), and Embree's rtcOccluded16 and rtcOccluded1M on those packets.
 struct RayRow {
   std::string name;
   std::vector<double> seconds;
