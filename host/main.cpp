@@ -11,6 +11,7 @@
 
 #include "bench/kernel_bench.h"
 #include "bench/sample_sweep.h"
+#include "bvh/embree_builder.h"
 #include "cl/cl_renderer.h"
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -125,7 +126,7 @@ int run_render(const RenderArgs& a, const std::string& command) {
 }
 
 struct BenchArgs {
-  std::string scene, variants = "packets,scalar", peers, json, csv, platform, device;
+  std::string scene, variants = "packets,scalar", peers, builder = "sah", json, csv, platform, device;
   int width = 0, height = 0, repeat = 5, threads = 0;
   long long samples = 0;
 };
@@ -143,10 +144,20 @@ int run_bench(const BenchArgs& a) {
   ov.height = a.height;
   ov.samples = static_cast<std::uint32_t>(a.samples);
   const auto variants = parse_variants(a.variants);
-  PreparedScene prepared = prepare_scene(a.scene, ov);
-  ClRenderer renderer(DeviceSelection{a.platform, a.device});
+  if (a.builder != "sah" && a.builder != "embree" && a.builder != "embree-high")
+    throw UsageError("--builder: unknown builder '" + a.builder + "' (expected sah, embree or embree-high)");
   const BenchPeers peers = parse_peers(a.peers, a.threads);
-  const BenchReport report = run_kernel_bench(renderer, prepared, variants, a.repeat, peers);
+  PreparedScene prepared = prepare_scene(a.scene, ov);
+  if (a.builder != "sah") {
+    // The same scene on Embree's BVH builder (same leaf size and SAH costs), packed into the same node layout.
+    const auto t0 = std::chrono::steady_clock::now();
+    prepared.bvh = build_bvh_embree(float_triangles(prepared.geometry), render_bvh_options(), a.builder == "embree-high");
+    prepared.seconds.bvh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    prepared.packed = pack_scene(prepared.scene, prepared.geometry, prepared.lights, prepared.bvh);
+  }
+  ClRenderer renderer(DeviceSelection{a.platform, a.device});
+  BenchReport report = run_kernel_bench(renderer, prepared, variants, a.repeat, peers);
+  report.bvh = describe_bvh(a.builder, prepared.seconds.bvh, prepared.bvh);
   std::printf("%s: %dx%d, %zu triangles, %zu point lights, %d repetitions (interleaved), device %s\n",
               a.scene.c_str(), prepared.scene.camera.width, prepared.scene.camera.height,
               prepared.geometry.triangles.size(), prepared.lights.samples.size(), a.repeat,
@@ -238,6 +249,8 @@ int run(int argc, char** argv) {
   bench->add_option("--peer", ba.peers,
                     "comma list: embree-render (the image rendered on the CPU with Embree), embree (the kernel's "
                     "shadow rays traced alone by Embree and by the kernel)");
+  bench->add_option("--builder", ba.builder,
+                    "BVH builder: sah (the hand-written binned SAH, default), embree or embree-high (rtcBuildBVH)");
   bench->add_option("--threads", ba.threads, "threads of the Embree peers (default: every hardware thread)");
   bench->add_option("--json", ba.json, "write the table as JSON");
   bench->add_option("--csv", ba.csv, "write the table as CSV");

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/embree_peer.h"
+#include "bvh/bvh4.h"
 #include "core/error.h"
 #include "core/version.h"
 #include "core/interrupt.h"
@@ -41,6 +42,18 @@ std::vector<BenchVariant> parse_variants(const std::string& list) {
   }
   if (out.empty()) throw UsageError("--variants: empty list");
   return out;
+}
+
+BvhReport describe_bvh(const std::string& builder, double build_seconds, const Bvh& bvh) {
+  BvhReport r;
+  r.builder = builder;
+  r.build_seconds = build_seconds;
+  const BvhStats s = bvh_stats(bvh, render_bvh_options());
+  r.sah_cost = s.sah_cost;
+  r.nodes = s.nodes;
+  r.leaves = s.leaves;
+  r.sah_cost4 = bvh4_stats(collapse_bvh4(bvh)).sah_cost;
+  return r;
 }
 
 BenchPeers parse_peers(const std::string& list, int threads) {
@@ -183,6 +196,10 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
 std::string bench_table(const BenchReport& report) {
   std::ostringstream o;
   char line[256];
+  std::snprintf(line, sizeof line, "bvh: %s builder, %.3f s, %zu nodes, %zu leaves, SAH cost %.2f (4-wide: %.2f)\n",
+                report.bvh.builder.c_str(), report.bvh.build_seconds, report.bvh.nodes, report.bvh.leaves,
+                report.bvh.sah_cost, report.bvh.sah_cost4);
+  o << line;
   std::snprintf(line, sizeof line, "%-18s %10s %10s %10s %8s %12s %12s\n", "variant", "median_s", "min_s", "Mrays/s",
                 "speedup", "shadow_rays", "max|d|");
   o << line;
@@ -218,6 +235,9 @@ std::string bench_json(const BenchReport& report, const std::string& scene, cons
   j["device"] = device;
   j["version"] = {{"phongcl", version_string()}, {"commit", git_commit()}};
   j["peer_threads"] = report.peer_threads;
+  j["bvh"] = {{"builder", report.bvh.builder},  {"build_seconds", report.bvh.build_seconds},
+              {"nodes", report.bvh.nodes},      {"leaves", report.bvh.leaves},
+              {"sah_cost", report.bvh.sah_cost}, {"sah_cost_4wide", report.bvh.sah_cost4}};
   for (const auto& r : report.rows)
     j["variants"].push_back({{"name", r.variant.name},
                              {"packets", r.variant.packets},

@@ -49,7 +49,17 @@ struct RayRow {
   std::uint64_t rays = 0, disagree = 0;
 };
 
+// The BVH the bench ran on (`--builder`): who built it, how long it took, its SAH costs (binary, and the 4-wide
+// tree collapsed from it).
+struct BvhReport {
+  std::string builder = "sah";
+  double build_seconds = 0, sah_cost = 0, sah_cost4 = 0;
+  std::size_t nodes = 0, leaves = 0;
+};
+BvhReport describe_bvh(const std::string& builder, double build_seconds, const Bvh& bvh);
+
 struct BenchReport {
+  BvhReport bvh;
   std::vector<BenchRow> rows;
   std::vector<RayRow> ray_rows;  // empty without --peer embree
   std::uint64_t ray_packets = 0, rays_blocked = 0;

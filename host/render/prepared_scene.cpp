@@ -23,17 +23,21 @@ PreparedScene prepare_from(Scene scene, double read_seconds) {
   p.lights = expand_lights(p.scene);
   p.seconds.lights = since(t0);
   t0 = Clock::now();
-  // Leaves of at most 2 triangles (SAH may still make them up to bvh_max_leaf): with the 4-wide packet traversal
-  // this measured 4-7 % faster than 4 (default.json at 256^2: 1.53 against 1.60 s; mesh_and_volume_lights.json:
-  // 0.66 against 0.71 s; medians of 5 alternated runs), and 1 or 8 no better. The answers do not depend on it.
-  BvhBuildOptions options;
-  options.max_leaf_size = 2;
-  p.bvh = build_bvh(float_triangles(p.geometry), options);
+  p.bvh = build_bvh(float_triangles(p.geometry), render_bvh_options());
   p.seconds.bvh = since(t0);
   p.packed = pack_scene(p.scene, p.geometry, p.lights, p.bvh);
   return p;
 }
 }  // namespace
+
+BvhBuildOptions render_bvh_options() {
+  // Leaves of at most 2 triangles (SAH may still make them up to bvh_max_leaf): with the 4-wide packet traversal
+  // this measured 4-7 % faster than 4 (default.json at 256^2: 1.53 against 1.60 s; mesh_and_volume_lights.json:
+  // 0.66 against 0.71 s; medians of 5 alternated runs), and 1 or 8 no better. The answers do not depend on it.
+  BvhBuildOptions options;
+  options.max_leaf_size = 2;
+  return options;
+}
 
 PreparedScene prepare_scene(const std::filesystem::path& file, const SceneOverrides& overrides) {
   auto t0 = Clock::now();

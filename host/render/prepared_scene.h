@@ -22,6 +22,9 @@ struct PreparedScene {
 };
 
 PreparedScene prepare_scene(const std::filesystem::path& file, const SceneOverrides& overrides);
+
+// The BVH build options of renders (leaf size measured for the packet kernels; prepared_scene.cpp).
+BvhBuildOptions render_bvh_options();
 // The same from an already read scene (tests build scenes in code).
 PreparedScene prepare_scene(Scene scene);
 
