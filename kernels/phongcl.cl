@@ -86,7 +86,8 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
                                __global const float4* vpos, __global const float4* vnormals,
                                __global const float4* vcolors, __global const uint* vertex_object,
                                __global const PclObject* objects, __global const PclBvhNode* nodes,
-                               __global const PacketNode* packet_nodes, __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
+                               __global const PacketNode* packet_nodes, __global const float4* tri_verts,
+                               __global const PclLight* lights, uint light_count,
                                __global const float* light_soa, uint light_chunks, __global float4* out,
                                __global uint* shadow_counts) {
   uint i = get_global_id(0);
@@ -117,14 +118,15 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   shadow_counts[i] = rays;
 }
 
-/* Final colour of each pixel in the band of rows from row0 (buffers indexed within the band): background on a miss, else ka*ambient plus the direct
-   lighting (per pixel, or interpolated from the gouraud vertex results). */
+/* Final colour of each pixel in the band of rows from row0 (buffers indexed within the band): background on a miss,
+   else ka*ambient plus the direct lighting (per pixel, or interpolated from the gouraud vertex results). */
 __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __global const PclTriangle* tris,
                     __global const PclObject* objects, __global const float4* vpos, __global const float4* vnormals,
                     __global const float4* vcolors, __global const PclBvhNode* nodes,
-                    __global const PacketNode* packet_nodes, __global const float4* tri_verts, __global const PclLight* lights, uint light_count,
-                    __global const float* light_soa, uint light_chunks, __global const uint* gouraud_slot, __global const float4* gouraud_light, float4 ambient,
-                    float4 background, __global float4* image, __global uint* shadow_counts) {
+                    __global const PacketNode* packet_nodes, __global const float4* tri_verts,
+                    __global const PclLight* lights, uint light_count, __global const float* light_soa,
+                    uint light_chunks, __global const uint* gouraud_slot, __global const float4* gouraud_light,
+                    float4 ambient, float4 background, __global float4* image, __global uint* shadow_counts) {
   uint x = get_global_id(0), y = get_global_id(1) + row0;
   if (x >= cam.width || y >= cam.height) return;
   uint pixel = (y - row0) * cam.width + x; /* hits, image and counts hold one band */

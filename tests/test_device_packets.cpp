@@ -89,7 +89,10 @@ Packets aimed_packets(const Tris& tris, int rays, std::uint32_t seed) {
       glm::vec3 target;
       if (kind == 0) {
         float a = u(rng), b = u(rng);
-        if (a + b > 1.0f) { a = 1.0f - a; b = 1.0f - b; }
+        if (a + b > 1.0f) {
+          a = 1.0f - a;
+          b = 1.0f - b;
+        }
         target = t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0]);
       } else if (kind == 1) {
         const int e = static_cast<int>(rng() % 3);
@@ -144,13 +147,13 @@ void expect_equal_to_brute(const Tris& tris, bool closed, const char* name) {
     const Comparison c = compare_with_brute(tris, p, bvh4);
     EXPECT_EQ(c.mismatched, 0) << name << (bvh4 ? " (4-wide BVH)" : " (binary BVH)");
     if (!bvh4) continue;
-  EXPECT_GT(c.blocked, c.live / 10) << name << ": too few blocked rays to test anything";
-  EXPECT_LT(c.blocked, c.live) << name << ": every ray blocked";
-  if (closed) {
-    EXPECT_EQ(c.interior_through, 0) << name;
-  }
-  std::printf("%s: %zu triangles, %d live rays, %d blocked, %d of %d interior-aimed rays through\n", name,
-              tris.size(), c.live, c.blocked, c.interior_through, c.interior_past);
+    EXPECT_GT(c.blocked, c.live / 10) << name << ": too few blocked rays to test anything";
+    EXPECT_LT(c.blocked, c.live) << name << ": every ray blocked";
+    if (closed) {
+      EXPECT_EQ(c.interior_through, 0) << name;
+    }
+    std::printf("%s: %zu triangles, %d live rays, %d blocked, %d of %d interior-aimed rays through\n", name,
+                tris.size(), c.live, c.blocked, c.interior_through, c.interior_past);
   }
 }
 

@@ -8,9 +8,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "render/packed_scene.h"
 
@@ -96,8 +95,7 @@ glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occlu
         pk.o[2] = origins[side].z;
         pk.mask = sides[side];
         for (int i = 0; i < PCL_PACKET; ++i) {
-          const bool directional =
-              f.has_directional && lf(PCL_LF_KIND, i) == static_cast<float>(PCL_LIGHT_DIRECTIONAL);
+          const bool directional = f.has_directional && lf(PCL_LF_KIND, i) == static_cast<float>(PCL_LIGHT_DIRECTIONAL);
           pk.dx[i] = directional ? lx[i] : lf(PCL_LF_PX, i) - pk.o[0];
           pk.dy[i] = directional ? ly[i] : lf(PCL_LF_PY, i) - pk.o[1];
           pk.dz[i] = directional ? lz[i] : lf(PCL_LF_PZ, i) - pk.o[2];
@@ -142,8 +140,12 @@ glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occlu
 
 namespace phongcl {
 
-inline glm::vec3 load3(const float* v) { return {v[0], v[1], v[2]}; }
-inline glm::vec3 unit(glm::vec3 v) { return v / std::sqrt(glm::dot(v, v)); }
+inline glm::vec3 load3(const float* v) {
+  return {v[0], v[1], v[2]};
+}
+inline glm::vec3 unit(glm::vec3 v) {
+  return v / std::sqrt(glm::dot(v, v));
+}
 
 // The gouraud_vertices kernel for gouraud vertex i: the lighting of the front (vertex normal) and back (negated)
 // sides, or w = -1 in both for a zero vertex normal.

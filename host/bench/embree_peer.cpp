@@ -6,7 +6,9 @@
 #ifndef PHONGCL_HAVE_EMBREE
 
 namespace phongcl {
-bool embree_available() { return false; }
+bool embree_available() {
+  return false;
+}
 EmbreeRender embree_render(const PackedScene&, int) {
   throw UsageError("--peer embree-render: this phongcl was built without Embree (install libembree-dev, rebuild)");
 }
@@ -31,14 +33,17 @@ namespace phongcl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // One Embree device and scene of the packed triangles (BVH leaf order, so primID is the kernel's triangle index).
 class EmbreeScene {
  public:
   EmbreeScene(const PackedScene& s, int threads) {
     device_ = rtcNewDevice(("threads=" + std::to_string(threads)).c_str());
-    if (!device_) throw DeviceError("Embree: rtcNewDevice failed (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    if (!device_)
+      throw DeviceError("Embree: rtcNewDevice failed (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
     scene_ = rtcNewScene(device_);
     const std::size_t n = s.tri_verts.size() / 3;
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -153,8 +158,8 @@ PclHit hit_record(const PackedScene& s, const RTCRayHit& rh) {
   const PclTriangle& t = s.triangles[tri];
   glm::vec3 N = Ng;
   if (s.features.phong_shading && s.objects[t.object].shading == PCL_SHADING_PHONG) {
-    glm::vec3 n = b.x * glm::vec3(s.normals[t.v[0]]) + b.y * glm::vec3(s.normals[t.v[1]]) +
-                  b.z * glm::vec3(s.normals[t.v[2]]);
+    glm::vec3 n =
+        b.x * glm::vec3(s.normals[t.v[0]]) + b.y * glm::vec3(s.normals[t.v[1]]) + b.z * glm::vec3(s.normals[t.v[2]]);
     const float n2 = glm::dot(n, n);
     if (n2 > 0.0f && std::isfinite(n2)) N = back ? -(n / std::sqrt(n2)) : n / std::sqrt(n2);
   }
@@ -173,7 +178,9 @@ PclHit hit_record(const PackedScene& s, const RTCRayHit& rh) {
 
 }  // namespace
 
-bool embree_available() { return true; }
+bool embree_available() {
+  return true;
+}
 
 EmbreeRender embree_render(const PackedScene& s, int threads) {
   EmbreeScene es(s, threads);
@@ -198,7 +205,8 @@ EmbreeRender embree_render(const PackedScene& s, int threads) {
   const std::uint32_t tiles_x = (W + tile - 1) / tile, tiles_y = (H + tile - 1) / tile;
   out.image = Image(static_cast<int>(W), static_cast<int>(H));
   parallel_blocks(static_cast<std::size_t>(tiles_x) * tiles_y, 1, threads, [&](int t, std::size_t b, std::size_t) {
-    const std::uint32_t tx = static_cast<std::uint32_t>(b % tiles_x) * tile, ty = static_cast<std::uint32_t>(b / tiles_x) * tile;
+    const std::uint32_t tx = static_cast<std::uint32_t>(b % tiles_x) * tile,
+                        ty = static_cast<std::uint32_t>(b / tiles_x) * tile;
     for (std::uint32_t y = ty; y < std::min(H, ty + tile); ++y)
       for (std::uint32_t x = tx; x < std::min(W, tx + tile); ++x) {
         RTCRayHit rh{};
@@ -217,7 +225,8 @@ EmbreeRender embree_render(const PackedScene& s, int threads) {
         rtcInitIntersectContext(&ctx);
         rtcIntersect1(scene, &ctx, &rh);
         glm::vec3 c = cpu_shade(s, hit_record(s, rh), gouraud, occluded, &rays[t]);
-        for (int k = 0; k < 3; ++k) out.image.pixel(static_cast<int>(x), static_cast<int>(y))[k] = std::isfinite(c[k]) ? c[k] : 0.0f;
+        for (int k = 0; k < 3; ++k)
+          out.image.pixel(static_cast<int>(x), static_cast<int>(y))[k] = std::isfinite(c[k]) ? c[k] : 0.0f;
       }
   });
   out.seconds = seconds_since(t0);
@@ -251,7 +260,7 @@ ShadowRayTiming embree_shadow_rays(ClRenderer& renderer, const PackedScene& s, c
   // About 1.3 KB per packet in flight (the packets, the kernel's copy, Embree's rays): chunks of ~256 MB.
   const std::size_t per_row = std::max<std::size_t>(1, W * 2 * std::max<std::uint32_t>(1, s.light_chunks) * 1300);
   const std::size_t chunk_rows = std::max<std::size_t>(1, (std::size_t(256) << 20) / per_row);
-  std::vector<std::vector<ShadowPacket>> per_thread(threads);
+  std::vector<std::vector<ShadowPacket> > per_thread(threads);
 
   for (std::size_t row0 = 0; row0 < H; row0 += chunk_rows) {
     const std::size_t rows = std::min(chunk_rows, H - row0);
@@ -293,11 +302,11 @@ ShadowRayTiming embree_shadow_rays(ClRenderer& renderer, const PackedScene& s, c
     std::vector<std::uint32_t> b16(n), b1m(n, 0);
     std::vector<double> busy(threads, 0.0);
     constexpr std::size_t block = 256;
-    std::vector<std::vector<RTCRay16>> ray_blocks(threads, std::vector<RTCRay16>(block));
+    std::vector<std::vector<RTCRay16> > ray_blocks(threads, std::vector<RTCRay16>(block));
     struct alignas(64) Valid {  // Embree reads the valid masks of a packet call as aligned vectors
       int lane[PCL_PACKET];
     };
-    std::vector<std::vector<Valid>> valid_blocks(threads, std::vector<Valid>(block));
+    std::vector<std::vector<Valid> > valid_blocks(threads, std::vector<Valid>(block));
     parallel_blocks(n, block, threads, [&](int t, std::size_t b, std::size_t e) {
       RTCRay16* ray = ray_blocks[t].data();
       auto* valid = valid_blocks[t].data();
@@ -319,7 +328,7 @@ ShadowRayTiming embree_shadow_rays(ClRenderer& renderer, const PackedScene& s, c
         const std::size_t b = t * share, e = std::min(n, (t + 1) * share);
         if (b >= e) return;
         std::vector<RTCRay> rays;
-        std::vector<std::pair<std::size_t, int>> lane_of;
+        std::vector<std::pair<std::size_t, int> > lane_of;
         for (std::size_t p = b; p < e; ++p)
           for (int i = 0; i < PCL_PACKET; ++i) {
             if (!((packets[p].mask >> i) & 1u)) continue;

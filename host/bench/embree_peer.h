@@ -31,8 +31,8 @@ EmbreeRender embree_render(const PackedScene& scene, int threads);
 struct ShadowRayTiming {
   std::uint64_t rays = 0, packets = 0;
   double kernel_seconds = 0, embree16_seconds = 0, embree1m_seconds = 0;
-  std::uint64_t blocked = 0;                           // by the kernel
-  std::uint64_t disagree16 = 0, disagree1m = 0;        // rays whose answer differs from the kernel's
+  std::uint64_t blocked = 0;                     // by the kernel
+  std::uint64_t disagree16 = 0, disagree1m = 0;  // rays whose answer differs from the kernel's
 };
 // hits: the kernel's primary hits of every pixel (ClRenderer::primary_hits).
 ShadowRayTiming embree_shadow_rays(ClRenderer& renderer, const PackedScene& scene, const std::vector<PclHit>& hits,

@@ -37,7 +37,9 @@ std::vector<BenchVariant> parse_variants(const std::string& list) {
     else if (kind == "packets-bvh2") v.bvh4 = false;
     else if (kind == "packets-noshadow") v.shadows = false;
     else if (kind == "scalar") v.packets = false;
-    else throw UsageError("--variants: unknown variant '" + kind + "' (expected packets, packets-bvh2, packets-noshadow or scalar)");
+    else
+      throw UsageError("--variants: unknown variant '" + kind +
+                       "' (expected packets, packets-bvh2, packets-noshadow or scalar)");
     out.push_back(v);
   }
   if (out.empty()) throw UsageError("--variants: empty list");
@@ -211,7 +213,8 @@ std::string bench_table(const BenchReport& report) {
     o << line;
   }
   if (!report.ray_rows.empty()) {
-    std::snprintf(line, sizeof line, "\nshadow rays: %llu rays in %llu packets of <= 16, %llu blocked (kernel), %d threads\n",
+    std::snprintf(line, sizeof line,
+                  "\nshadow rays: %llu rays in %llu packets of <= 16, %llu blocked (kernel), %d threads\n",
                   static_cast<unsigned long long>(report.ray_rows[0].rays),
                   static_cast<unsigned long long>(report.ray_packets),
                   static_cast<unsigned long long>(report.rays_blocked), report.peer_threads);

@@ -23,8 +23,10 @@ struct Collapser {
   std::uint32_t build(std::uint32_t b) {
     const PclBvhNode& n = bvh.nodes[b];
     std::vector<std::uint32_t> kids;
-    if (n.count > 0) kids.push_back(b);  // a leaf root: one leaf child
-    else kids = {n.first, n.first + 1};
+    if (n.count > 0)
+      kids.push_back(b);  // a leaf root: one leaf child
+    else
+      kids = {n.first, n.first + 1};
     while (kids.size() < 4) {
       int open = -1;
       double best = -1.0;

@@ -6,7 +6,9 @@
 #ifndef PHONGCL_HAVE_EMBREE
 
 namespace phongcl {
-bool embree_builder_available() { return false; }
+bool embree_builder_available() {
+  return false;
+}
 Bvh build_bvh_embree(const std::vector<std::array<glm::vec3, 3>>&, const BvhBuildOptions&, bool) {
   throw UsageError("--builder embree: this phongcl was built without Embree (install libembree-dev, rebuild)");
 }
@@ -24,7 +26,7 @@ namespace {
 // Embree's tree while it is built: nodes and leaves allocated from Embree's thread-local allocators.
 struct BuildNode {
   bool leaf = false;
-  float lo[2][3], hi[2][3];      // inner: the children's bounds
+  float lo[2][3], hi[2][3];  // inner: the children's bounds
   BuildNode* child[2] = {nullptr, nullptr};
   std::uint32_t first = 0, count = 0;  // leaf: primitives, copied out below
   std::uint32_t prims[RTC_BUILD_MAX_PRIMITIVES_PER_LEAF];
@@ -102,7 +104,9 @@ struct Flattener {
 
 }  // namespace
 
-bool embree_builder_available() { return true; }
+bool embree_builder_available() {
+  return true;
+}
 
 Bvh build_bvh_embree(const std::vector<std::array<glm::vec3, 3>>& tris, const BvhBuildOptions& options,
                      bool high_quality) {

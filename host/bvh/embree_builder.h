@@ -3,9 +3,8 @@
 // traversal time (`phongcl bench --builder embree`). Optional at build time (PHONGCL_HAVE_EMBREE).
 #pragma once
 #include <array>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "bvh/bvh.h"
 

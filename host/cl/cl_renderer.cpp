@@ -204,7 +204,8 @@ struct DeviceScene {
         lights(make_buffer(ctx, s.features.packets ? std::vector<PclLight>{} : s.lights)),
         light_soa(make_buffer(ctx, s.features.packets ? s.light_soa : std::vector<float>{})),
         gouraud_slot(make_buffer(ctx, s.gouraud_slot)),
-        gouraud_light(ctx, CL_MEM_READ_WRITE, sizeof(cl_float4) * std::max<std::size_t>(1, 2 * s.gouraud_vertices.size())),
+        gouraud_light(ctx, CL_MEM_READ_WRITE,
+                      sizeof(cl_float4) * std::max<std::size_t>(1, 2 * s.gouraud_vertices.size())),
         light_count(static_cast<cl_uint>(s.lights.size())),
         light_chunks(static_cast<cl_uint>(s.light_chunks)),
         ambient{{s.ambient.x, s.ambient.y, s.ambient.z, 0.0f}},
@@ -235,8 +236,8 @@ std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const c
   cl::Buffer rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * ng);
   const cl_float4 eye4 = {{s.camera.eye[0], s.camera.eye[1], s.camera.eye[2], 0.0f}};
   cl::Kernel k = bind(prog, "gouraud_vertices", eye4, list, static_cast<cl_uint>(ng), d.positions, d.normals,
-                      d.colors, object, d.objects, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
-                      d.light_chunks, d.gouraud_light, rays);
+                      d.colors, object, d.objects, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count,
+                      d.light_soa, d.light_chunks, d.gouraud_light, rays);
   const std::size_t local = 64;
   q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(ng, local)), cl::NDRange(local));
   std::vector<cl_uint> r(ng);
@@ -246,15 +247,22 @@ std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const c
   return total;
 }
 
+// One launch over a band of rows: the image width by `rows`, rounded up to the local size.
+cl::Event launch_band(cl::CommandQueue& q, cl::Kernel& k, const PackedScene& s, std::size_t rows,
+                      const LaunchOptions& opt) {
+  cl::Event e;
+  q.enqueueNDRangeKernel(k, cl::NullRange,
+                         cl::NDRange(round_up(s.camera.width, opt.local_x), round_up(rows, opt.local_y)),
+                         cl::NDRange(opt.local_x, opt.local_y), nullptr, &e);
+  return e;
+}
+
 // Stage: primary hits of rows [row0, row0 + rows) into the band's hit buffer.
 cl::Event primary_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const DeviceScene& d,
                         const BandBuffers& band, std::size_t row0, std::size_t rows, const LaunchOptions& opt) {
   cl::Kernel k = bind(prog, "primary_hits", s.camera, static_cast<cl_uint>(row0), d.nodes, d.tri_verts, d.tris,
                       d.objects, d.normals, band.hits);
-  cl::Event e;
-  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(s.camera.width, opt.local_x), round_up(rows, opt.local_y)),
-                         cl::NDRange(opt.local_x, opt.local_y), nullptr, &e);
-  return e;
+  return launch_band(q, k, s, rows, opt);
 }
 
 // Stage: shading of the band's hits into its colour and ray-count buffers.
@@ -264,10 +272,7 @@ cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const Packed
                       d.normals, d.colors, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
                       d.light_chunks, d.gouraud_slot, d.gouraud_light, d.ambient, d.background, band.image,
                       band.rays);
-  cl::Event e;
-  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(s.camera.width, opt.local_x), round_up(rows, opt.local_y)),
-                         cl::NDRange(opt.local_x, opt.local_y), nullptr, &e);
-  return e;
+  return launch_band(q, k, s, rows, opt);
 }
 
 }  // namespace
@@ -361,7 +366,8 @@ PacketTrace ClRenderer::occluded_packets(const PackedScene& s, const std::vector
     cl::Kernel k = brute_force
                        ? bind(*impl_->current, "occluded_packets_brute", tri_verts,
                               static_cast<cl_uint>(s.tri_verts.size() / 3), o, l, static_cast<cl_uint>(n), blocked)
-                       : bind(*impl_->current, "occluded_packets", nodes, tri_verts, o, l, static_cast<cl_uint>(n), blocked);
+                       : bind(*impl_->current, "occluded_packets", nodes, tri_verts, o, l, static_cast<cl_uint>(n),
+                              blocked);
     PacketTrace r;
     r.blocked.resize(n);
     if (n == 0) return r;
