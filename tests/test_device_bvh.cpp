@@ -8,8 +8,7 @@
 
 #include "bvh/bvh.h"
 #include "device_support.h"
-#include "mesh/mesh_io.h"
-#include "scene/shapes.h"
+#include "test_geometry.h"
 
 namespace phongcl {
 namespace {
@@ -18,44 +17,17 @@ struct RaySet {
   std::vector<glm::vec4> origins, dirs;
 };
 
-std::vector<std::array<glm::vec3, 3>> to_float(const TriMesh& m) {
-  std::vector<std::array<glm::vec3, 3>> t;
-  for (const auto& f : m.triangles)
-    t.push_back({glm::vec3(m.positions[f[0]]), glm::vec3(m.positions[f[1]]), glm::vec3(m.positions[f[2]])});
-  return t;
-}
-
 // Rays from random points around the mesh towards a point of a random non-degenerate triangle: a third at
 // interiors, a third on edges, a third exactly at vertices.
-RaySet aimed_rays(const std::vector<std::array<glm::vec3, 3>>& tris, int count, std::uint32_t seed) {
+RaySet aimed_rays(const test::Tris& tris, int count, std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const auto& t : tris)
-    for (const auto& p : t) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-  const float size = glm::length(hi - lo);
-  std::vector<std::uint32_t> good;
-  for (std::uint32_t i = 0; i < tris.size(); ++i)
-    if (glm::length(glm::cross(tris[i][1] - tris[i][0], tris[i][2] - tris[i][0])) > 1e-12f * size * size)
-      good.push_back(i);
+  const auto box = test::bounds_of(tris);
+  const float size = glm::length(box[1] - box[0]);
+  const std::vector<std::uint32_t> good = test::aimable_triangles(tris);
   RaySet r;
   for (int i = 0; i < count; ++i) {
-    const auto& t = tris[good[rng() % good.size()]];
-    glm::vec3 target;
-    const int kind = i % 3;
-    if (kind == 0) {
-      float a = u(rng), b = u(rng);
-      if (a + b > 1.0f) { a = 1.0f - a; b = 1.0f - b; }
-      target = t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0]);
-    } else if (kind == 1) {
-      const int e = static_cast<int>(rng() % 3);
-      target = glm::mix(t[e], t[(e + 1) % 3], u(rng));
-    } else {
-      target = t[rng() % 3];
-    }
+    const glm::vec3 target = test::surface_target(tris[good[rng() % good.size()]], i % 3, rng);
     glm::vec3 dir;
     do {
       dir = glm::vec3(u(rng), u(rng), u(rng)) * 2.0f - 1.0f;
@@ -71,7 +43,7 @@ struct Comparison {
   int mismatched_triangle = 0, mismatched_t = 0, mismatched_any = 0, misses = 0;
 };
 
-Comparison compare_bvh_with_brute(const std::vector<std::array<glm::vec3, 3>>& tris, int rays, std::uint32_t seed) {
+Comparison compare_bvh_with_brute(const test::Tris& tris, int rays, std::uint32_t seed) {
   const Bvh bvh = build_bvh(tris);
   std::vector<glm::vec4> tv;  // triangles in BVH order, as the renderer packs them
   for (std::uint32_t src : bvh.triangle_order)
@@ -91,7 +63,10 @@ Comparison compare_bvh_with_brute(const std::vector<std::array<glm::vec3, 3>>& t
   return c;
 }
 
-void expect_equal_to_brute(const std::vector<std::array<glm::vec3, 3>>& tris, bool closed, const char* name) {
+void expect_equal_to_brute(const test::TestMesh& m) {
+  const test::Tris& tris = m.tris;
+  const bool closed = m.closed;
+  const char* name = m.name.c_str();
   const Comparison c = compare_bvh_with_brute(tris, 10000, 7);
   EXPECT_EQ(c.mismatched_triangle, 0) << name;
   EXPECT_EQ(c.mismatched_t, 0) << name;
@@ -105,44 +80,21 @@ void expect_equal_to_brute(const std::vector<std::array<glm::vec3, 3>>& tris, bo
 
 }  // namespace
 
-TEST(DeviceBvh, IcosphereEqualsBruteForceAndIsWatertight) {
-  expect_equal_to_brute(to_float(make_icosphere({0.3, -0.2, 0.1}, 1.5, 4)), true, "icosphere s=4");
-}
+TEST(DeviceBvh, IcosphereEqualsBruteForceAndIsWatertight) { expect_equal_to_brute(test::icosphere_mesh()); }
 
-TEST(DeviceBvh, BoxEqualsBruteForceAndIsWatertight) {
-  expect_equal_to_brute(to_float(make_box({-1, -2, -0.5}, {1, 0.5, 3})), true, "box");
-}
+TEST(DeviceBvh, BoxEqualsBruteForceAndIsWatertight) { expect_equal_to_brute(test::box_mesh()); }
 
 TEST(DeviceBvh, CgalMeshesEqualBruteForce) {
-  // bunny00, fandisk and knot1 are closed (no boundary or non-manifold edge); degtri_sliding is an open strip.
-  for (const char* name : {"bunny00", "fandisk", "knot1", "degtri_sliding"}) {
-    const auto file = test::data_dir() / "cgal" / (std::string(name) + ".off");
-    expect_equal_to_brute(to_float(load_mesh(file)), std::string(name) != "degtri_sliding", name);
-  }
+  for (const auto& m : test::cgal_meshes()) expect_equal_to_brute(m);
 }
 
 TEST(DeviceBvh, NoCracksBetweenCoplanarTriangles) {
   // A jittered planar grid seen from above: every ray aimed at it, at edges too (rounded off the edge onto one of
   // the two coplanar neighbours), must hit: a miss is a crack. Edge targets are counted here.
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
   const int n = 24;
-  std::vector<glm::vec3> p;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i)
-      p.emplace_back(i + (i % n ? u(rng) : 0.0f), 0.0f, j + (j % n ? u(rng) : 0.0f));
-  std::vector<std::array<glm::vec3, 3>> tris;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-      if (rng() % 2) {
-        tris.push_back({p[a], p[b], p[d]});
-        tris.push_back({p[a], p[d], p[c]});
-      } else {
-        tris.push_back({p[a], p[b], p[c]});
-        tris.push_back({p[b], p[d], p[c]});
-      }
-    }
+  const test::Tris tris = test::jittered_grid(n, 3);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
   const Bvh bvh = build_bvh(tris);
   std::vector<glm::vec4> tv;
   for (std::uint32_t src : bvh.triangle_order)
@@ -171,7 +123,7 @@ TEST(DeviceBvh, NoCracksBetweenCoplanarTriangles) {
 TEST(DeviceBvh, FarFromOriginEqualsBruteForce) {
   // Geometry at 1e4: float spacing there is 1e-3, and BVH and brute force must still agree bit for bit. (Targets are
   // rounded by 1e-3 there, off the surface, so misses are not counted.)
-  expect_equal_to_brute(to_float(make_icosphere({1e4, -2e4, 5e3}, 3.0, 3)), false, "icosphere at 1e4");
+  expect_equal_to_brute(test::far_icosphere_mesh());
 }
 
 }  // namespace phongcl

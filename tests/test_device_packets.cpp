@@ -11,20 +11,12 @@
 #include "bvh/bvh.h"
 #include "bvh/bvh4.h"
 #include "device_support.h"
-#include "mesh/mesh_io.h"
-#include "scene/shapes.h"
+#include "test_geometry.h"
 
 namespace phongcl {
 namespace {
 
-using Tris = std::vector<std::array<glm::vec3, 3>>;
-
-Tris to_float(const TriMesh& m) {
-  Tris t;
-  for (const auto& f : m.triangles)
-    t.push_back({glm::vec3(m.positions[f[0]]), glm::vec3(m.positions[f[1]]), glm::vec3(m.positions[f[2]])});
-  return t;
-}
+using test::Tris;
 
 // The scene as the renderer packs it: both BVHs and the triangles in leaf order; `bvh4` picks the traversal.
 PackedScene packed_triangles(const Tris& tris, bool bvh4) {
@@ -57,17 +49,9 @@ std::uint32_t lane_mask_of(const glm::vec4& origin) {
 Packets aimed_packets(const Tris& tris, int rays, std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  glm::vec3 lo(1e30f), hi(-1e30f);
-  for (const auto& t : tris)
-    for (const auto& p : t) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
+  const auto [lo, hi] = test::bounds_of(tris);
   const float size = glm::length(hi - lo);
-  std::vector<std::uint32_t> good;
-  for (std::uint32_t i = 0; i < tris.size(); ++i)
-    if (glm::length(glm::cross(tris[i][1] - tris[i][0], tris[i][2] - tris[i][0])) > 1e-12f * size * size)
-      good.push_back(i);
+  const std::vector<std::uint32_t> good = test::aimable_triangles(tris);
   Packets p;
   for (int live = 0; live < rays;) {
     const int k = static_cast<int>(p.origins.size());
@@ -84,22 +68,8 @@ Packets aimed_packets(const Tris& tris, int rays, std::uint32_t seed) {
     std::memcpy(&m, &mask, 4);
     p.origins.push_back(glm::vec4(origin, m));
     for (int i = 0; i < PCL_PACKET; ++i) {
-      const auto& t = tris[good[rng() % good.size()]];
       const int kind = (k * PCL_PACKET + i) % 3;
-      glm::vec3 target;
-      if (kind == 0) {
-        float a = u(rng), b = u(rng);
-        if (a + b > 1.0f) {
-          a = 1.0f - a;
-          b = 1.0f - b;
-        }
-        target = t[0] + a * (t[1] - t[0]) + b * (t[2] - t[0]);
-      } else if (kind == 1) {
-        const int e = static_cast<int>(rng() % 3);
-        target = glm::mix(t[e], t[(e + 1) % 3], u(rng));
-      } else {
-        target = t[rng() % 3];
-      }
+      const glm::vec3 target = test::surface_target(tris[good[rng() % good.size()]], kind, rng);
       // Shadow-like ranges that end just short of the target only for interior targets: a range that ends within
       // rounding of a vertex or edge of a grazing triangle makes the triangle test's t = T / den (den tiny) land on
       // either side of tmax, and the brute-force loop then reports a hit that the BVH's boxes rightly exclude
@@ -141,7 +111,10 @@ Comparison compare_with_brute(const Tris& tris, const Packets& p, bool bvh4) {
   return c;
 }
 
-void expect_equal_to_brute(const Tris& tris, bool closed, const char* name) {
+void expect_equal_to_brute(const test::TestMesh& m) {
+  const Tris& tris = m.tris;
+  const bool closed = m.closed;
+  const char* name = m.name.c_str();
   const Packets p = aimed_packets(tris, 10000, 5);
   for (bool bvh4 : {true, false}) {
     const Comparison c = compare_with_brute(tris, p, bvh4);
@@ -159,47 +132,24 @@ void expect_equal_to_brute(const Tris& tris, bool closed, const char* name) {
 
 }  // namespace
 
-TEST(DevicePackets, IcosphereEqualsBruteForceAndIsWatertight) {
-  expect_equal_to_brute(to_float(make_icosphere({0.3, -0.2, 0.1}, 1.5, 4)), true, "icosphere s=4");
-}
+TEST(DevicePackets, IcosphereEqualsBruteForceAndIsWatertight) { expect_equal_to_brute(test::icosphere_mesh()); }
 
-TEST(DevicePackets, BoxEqualsBruteForceAndIsWatertight) {
-  expect_equal_to_brute(to_float(make_box({-1, -2, -0.5}, {1, 0.5, 3})), true, "box");
-}
+TEST(DevicePackets, BoxEqualsBruteForceAndIsWatertight) { expect_equal_to_brute(test::box_mesh()); }
 
 TEST(DevicePackets, CgalMeshesEqualBruteForce) {
-  for (const char* name : {"bunny00", "fandisk", "knot1", "degtri_sliding"}) {
-    const auto file = test::data_dir() / "cgal" / (std::string(name) + ".off");
-    expect_equal_to_brute(to_float(load_mesh(file)), std::string(name) != "degtri_sliding", name);
-  }
+  for (const auto& m : test::cgal_meshes()) expect_equal_to_brute(m);
 }
 
-TEST(DevicePackets, FarFromOriginEqualsBruteForce) {
-  expect_equal_to_brute(to_float(make_icosphere({1e4, -2e4, 5e3}, 3.0, 3)), false, "icosphere at 1e4");
-}
+TEST(DevicePackets, FarFromOriginEqualsBruteForce) { expect_equal_to_brute(test::far_icosphere_mesh()); }
 
 TEST(DevicePackets, NoCracksBetweenCoplanarTriangles) {
   // A jittered planar grid seen from above, every lane aimed at a point of it (edges and vertices included) with a
   // range past it: a lane that is not blocked went through a crack. With contraction of a*b - c*d into fma, the
   // edge functions of a shared edge are no longer exactly negated and rays slip through (DESIGN.md).
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
   const int n = 24;
-  std::vector<glm::vec3> p;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) p.emplace_back(i + (i % n ? u(rng) : 0.0f), 0.0f, j + (j % n ? u(rng) : 0.0f));
-  Tris tris;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-      if (rng() % 2) {
-        tris.push_back({p[a], p[b], p[d]});
-        tris.push_back({p[a], p[d], p[c]});
-      } else {
-        tris.push_back({p[a], p[b], p[c]});
-        tris.push_back({p[b], p[d], p[c]});
-      }
-    }
+  const Tris tris = test::jittered_grid(n, 3);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
   Packets pk = aimed_packets(tris, 10000, 11);
   int inside = 0, through = 0;
   for (std::size_t k = 0; k < pk.origins.size(); ++k) {
@@ -239,7 +189,7 @@ TEST(DevicePackets, NoCracksBetweenCoplanarTriangles) {
   EXPECT_EQ(through, 0);  // interiors and edges: watertight
   // At a vertex the Pluecker edge functions of the edges through it are rounding noise of either sign, and when
   // all of a fan's come out with one sign no triangle of the fan claims the ray (Woop et al. 2013 avoid this with a
-  // per-ray shear, the scalar path's test). Measured: 5 of 3,3xx vertex-aimed rays here.
+  // per-ray shear, the scalar path's test). Measured: 9 of 3,657 here; 60 with FP contraction, which fails the bound.
   EXPECT_LT(vertex_through, vertex_aimed / 100);
   std::printf("grid: %d edge and interior rays, %d through; %d vertex-aimed rays, %d through\n", inside, through,
               vertex_aimed, vertex_through);
