@@ -10,18 +10,11 @@ inline float spot_factor(float cos_cutoff, float cos_inner, float c) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-typedef struct {
-  __global const PclBvhNode* nodes;
-  __global const float4* tri_verts;
-  __global const PclLight* lights;
-  uint light_count;
-} SceneRefs;
-
-/* P: surface point; N: unit shading normal (facing the viewer); V: unit view vector; origin_front/back: shadow
-   origins on each side of the surface (front = the side Ng points to); Ng: geometric normal deciding the side.
-   *shadow_rays counts the rays traced. */
-inline float3 direct_lighting(const SceneRefs* s, float3 P, float3 N, float3 Ng, float3 V, float3 origin_front,
-                              float3 origin_back, float3 kd, float3 ks, float shininess, uint* shadow_rays) {
+/* The direct lighting at point p (shading_point.cl); *shadow_rays counts the rays traced. */
+inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* shadow_rays) {
+  const float3 P = p->P, N = p->N, Ng = p->Ng, V = p->V, origin_front = p->origin_front,
+               origin_back = p->origin_back, kd = p->kd, ks = p->ks;
+  const float shininess = p->shininess;
   float3 acc = (float3)(0.0f);
   for (uint i = 0; i < s->light_count; ++i) {
     __global const PclLight* L = &s->lights[i];

@@ -21,11 +21,15 @@ inline float16 spot_factor16(float16 cos_cutoff, float16 cos_inner, float16 c) {
   return select(smooth, step, width <= 0.0f);
 }
 
-/* Same arguments as direct_lighting() (lighting.cl), lights as PCL_LF_* chunks. */
-inline float3 direct_lighting_packet(__global const PacketNode* nodes, __global const float4* tri_verts,
-                                     __global const float* light_soa, uint chunks, float3 P, float3 N, float3 Ng,
-                                     float3 V, float3 origin_front, float3 origin_back, float3 kd, float3 ks,
-                                     float shininess, uint* shadow_rays) {
+/* The same as direct_lighting() (lighting.cl), lights as PCL_LF_* chunks, shadow rays through the packet BVH. */
+inline float3 direct_lighting_packet(const SceneRefs* s, const ShadingPoint* p, uint* shadow_rays) {
+  const float3 P = p->P, N = p->N, Ng = p->Ng, V = p->V, origin_front = p->origin_front,
+               origin_back = p->origin_back, kd = p->kd, ks = p->ks;
+  const float shininess = p->shininess;
+  __global const PacketNode* nodes = s->packet_nodes;
+  __global const float4* tri_verts = s->tri_verts;
+  __global const float* light_soa = s->light_soa;
+  const uint chunks = s->light_chunks;
   float16 acc_r = (float16)(0.0f), acc_g = (float16)(0.0f), acc_b = (float16)(0.0f);
   uint rays = 0;
   /* Materials without a specular term (a matte floor) skip the 16-lane pow(): it is most of the shading cost. */

@@ -10,21 +10,23 @@
 #include "intersect.cl"
 #include "traverse.cl"
 #include "offset.cl"
-#include "lighting.cl"
 #include "traverse_packet.cl"
+#include "shading_point.cl"
+#include "lighting.cl"
 #include "lighting_packet.cl"
 
 #define PHONGCL_LANE_BITS \
   ((int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768))
 
 /* The light loop: 16 samples per packet (PHONGCL_PACKETS=1) or one at a time (the scalar variant, kept for
-   kernel experiments: `phongcl bench kernels`). */
+   kernel experiments: `phongcl bench SCENE --variants packets,scalar`). */
+inline float3 light_point(const SceneRefs* s, ShadingPoint p, uint* shadow_rays) {
 #if PHONGCL_PACKETS
-#define LIGHTING(s, P, N, Ng, V, of, ob, kd, ks, sh, rays) \
-  direct_lighting_packet(packet_nodes, (s)->tri_verts, light_soa, light_chunks, P, N, Ng, V, of, ob, kd, ks, sh, rays)
+  return direct_lighting_packet(s, &p, shadow_rays);
 #else
-#define LIGHTING(s, P, N, Ng, V, of, ob, kd, ks, sh, rays) direct_lighting(s, P, N, Ng, V, of, ob, kd, ks, sh, rays)
+  return direct_lighting(s, &p, shadow_rays);
 #endif
+}
 
 inline float3 camera_direction(PclCamera cam, uint x, uint y) {
   float sx = 2.0f * ((float)x + 0.5f) / (float)cam.width - 1.0f;
@@ -93,7 +95,7 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   uint i = get_global_id(0);
   if (i >= vertex_count) return;
   uint v = vertex_list[i];
-  SceneRefs s = {nodes, tri_verts, lights, light_count};
+  SceneRefs s = {nodes, tri_verts, lights, light_count, packet_nodes, light_soa, light_chunks};
   float3 P = vpos[v].xyz;
   float3 n = vnormals[v].xyz;
   __global const PclObject* ob = &objects[vertex_object[i]];
@@ -110,8 +112,8 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   } else {
     float3 of = offset_ray_origin(P, n), ob_ = offset_ray_origin(P, -n);
     /* Vertex rays start at the vertex, offset along the (possibly negated) vertex normal. */
-    float3 front = LIGHTING(&s, P, n, n, V, of, of, kd, ks, ob->shininess, &rays);
-    float3 back = LIGHTING(&s, P, -n, -n, V, ob_, ob_, kd, ks, ob->shininess, &rays);
+    float3 front = light_point(&s, shading_point(P, n, n, V, of, of, kd, ks, ob->shininess), &rays);
+    float3 back = light_point(&s, shading_point(P, -n, -n, V, ob_, ob_, kd, ks, ob->shininess), &rays);
     out[2 * i] = (float4)(front, 0.0f);
     out[2 * i + 1] = (float4)(back, 0.0f);
   }
@@ -137,7 +139,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
     shadow_counts[pixel] = 0;
     return;
   }
-  SceneRefs s = {nodes, tri_verts, lights, light_count};
+  SceneRefs s = {nodes, tri_verts, lights, light_count, packet_nodes, light_soa, light_chunks};
   float3 P = vload3(0, h->position);
   float3 N = vload3(0, h->normal);
   float3 Ng = vload3(0, h->geometric);
@@ -173,7 +175,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
         if (ob->vertex_colors) kdv = vcolors[v].xyz;
 #endif
         float3 o = offset_ray_origin(Pv, Ng);
-        Lk = LIGHTING(&s, Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ks, ob->shininess, &rays);
+        Lk = light_point(&s, shading_point(Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ks, ob->shininess), &rays);
       }
       c += bw[k] * Lk;
     }
@@ -182,7 +184,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
   {
     float3 V = normalize(eye - P);
     float3 of = offset_ray_origin(P, Ng), obk = offset_ray_origin(P, -Ng);
-    c = LIGHTING(&s, P, N, Ng, V, of, obk, kd, ks, ob->shininess, &rays);
+    c = light_point(&s, shading_point(P, N, Ng, V, of, obk, kd, ks, ob->shininess), &rays);
   }
   c += ka * ambient.xyz;
   /* No pixel is ever NaN or infinite: a non-finite value (overflowing input) is flagged by the host count. */
