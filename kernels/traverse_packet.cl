@@ -64,19 +64,20 @@ inline int16 packet_triangle(const RayPacket* r, float4 a, float4 b, float4 c, i
   float3 c0 = e0.yzx * s0.zxy - e0.zxy * s0.yzx;
   float3 c1 = e1.yzx * s1.zxy - e1.zxy * s1.yzx;
   float3 c2 = e2.yzx * s2.zxy - e2.zxy * s2.yzx;
-  float16 U = c0.x * r->dx + c0.y * r->dy + c0.z * r->dz;
-  float16 V = c1.x * r->dx + c1.y * r->dy + c1.z * r->dz;
-  float16 W = c2.x * r->dx + c2.y * r->dy + c2.z * r->dz;
-  int16 inside = (fmin(fmin(U, V), W) >= 0.0f) | (fmax(fmax(U, V), W) <= 0.0f);
-  alive &= inside;
-  if (!any(alive)) return alive;
-  /* Plane distance with the geometric normal Ng = e1 x e0 (unnormalised; the sign cancels in T / den). */
+  /* The plane first: t = T / den in (0, tmax), with the geometric normal Ng = e1 x e0 (unnormalised; the sign
+     cancels). It rejects whole packets that leave the triangle's plane (a floor under its own shading points) before
+     the three edge functions are computed; the answer is the same conjunction either way. */
   float3 ng = e1.yzx * e0.zxy - e1.zxy * e0.yzx;
   float16 den = ng.x * r->dx + ng.y * r->dy + ng.z * r->dz;
   float T = ng.x * v0.x + ng.y * v0.y + ng.z * v0.z;
   float16 sT = select((float16)(T), (float16)(-T), den < 0.0f);
   float16 aden = fabs(den);
-  return alive & (den != 0.0f) & (sT > 0.0f) & (sT < r->tmax * aden);
+  alive &= (den != 0.0f) & (sT > 0.0f) & (sT < r->tmax * aden);
+  if (!any(alive)) return alive;
+  float16 U = c0.x * r->dx + c0.y * r->dy + c0.z * r->dz;
+  float16 V = c1.x * r->dx + c1.y * r->dy + c1.z * r->dz;
+  float16 W = c2.x * r->dx + c2.y * r->dy + c2.z * r->dz;
+  return alive & ((fmin(fmin(U, V), W) >= 0.0f) | (fmax(fmax(U, V), W) <= 0.0f));
 }
 
 /* Lanes of `alive` whose segment is blocked: binary BVH (PHONGCL_BVH4=0, the bench variant packets-bvh2). */
