@@ -211,6 +211,10 @@ __kernel void layout_probe(__global uint* out) {
   out[13] = __builtin_offsetof(PclHit, object);
   out[14] = __builtin_offsetof(PclBvhNode, bmax);
   out[15] = __builtin_offsetof(PclLight, axis);
+  out[16] = sizeof(PclBvh4Node);
+  out[17] = __builtin_offsetof(PclBvh4Node, bmax_x);
+  out[18] = __builtin_offsetof(PclBvh4Node, child);
+  out[19] = __builtin_offsetof(PclBvh4Node, count);
 }
 
 /* Device test hook: closest and any hit for a batch of rays (origin xyz + tmax in w, direction xyz). */

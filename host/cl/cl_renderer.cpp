@@ -382,12 +382,13 @@ PacketTrace ClRenderer::occluded_packets(const PackedScene& s, const std::vector
 std::vector<unsigned> ClRenderer::layout_probe() {
   return cl_guard([&] {
     prepare(KernelFeatures{});
-    cl::Buffer out(impl_->context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * 16);
+    constexpr std::size_t fields = 20;  // kernels/phongcl.cl layout_probe, render/layout_check.cpp
+    cl::Buffer out(impl_->context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * fields);
     cl::Kernel k(*impl_->current, "layout_probe");
     k.setArg(0, out);
     impl_->queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
-    std::vector<cl_uint> v(16);
-    impl_->queue.enqueueReadBuffer(out, CL_TRUE, 0, sizeof(cl_uint) * 16, v.data());
+    std::vector<cl_uint> v(fields);
+    impl_->queue.enqueueReadBuffer(out, CL_TRUE, 0, sizeof(cl_uint) * fields, v.data());
     return std::vector<unsigned>(v.begin(), v.end());
   });
 }

@@ -15,6 +15,8 @@ static_assert(sizeof(PclLight) == 64 && offsetof(PclLight, axis) == 32 && offset
               offsetof(PclLight, flags) == 60);
 static_assert(sizeof(PclCamera) == 80 && offsetof(PclCamera, width) == 64);
 static_assert(sizeof(PclHit) == 80 && offsetof(PclHit, triangle) == 64 && offsetof(PclHit, object) == 68);
+static_assert(sizeof(PclBvh4Node) == 128 && offsetof(PclBvh4Node, bmax_x) == 48 &&
+              offsetof(PclBvh4Node, child) == 96 && offsetof(PclBvh4Node, count) == 112);
 
 std::vector<unsigned> expected_layout() {
   return {sizeof(PclBvhNode),           sizeof(PclTriangle),          sizeof(PclObject),
@@ -22,6 +24,7 @@ std::vector<unsigned> expected_layout() {
           offsetof(PclBvhNode, count),  offsetof(PclObject, shininess), offsetof(PclObject, vertex_colors),
           offsetof(PclLight, cos_cutoff), offsetof(PclLight, flags),  offsetof(PclCamera, width),
           offsetof(PclHit, triangle),   offsetof(PclHit, object),     offsetof(PclBvhNode, bmax),
-          offsetof(PclLight, axis)};
+          offsetof(PclLight, axis),     sizeof(PclBvh4Node),          offsetof(PclBvh4Node, bmax_x),
+          offsetof(PclBvh4Node, child), offsetof(PclBvh4Node, count)};
 }
 }  // namespace phongcl
