@@ -151,8 +151,8 @@ int run_bench(const BenchArgs& a) {
   if (a.builder != "sah") {
     // The same scene on Embree's BVH builder (same leaf size and SAH costs), packed into the same node layout.
     const auto t0 = std::chrono::steady_clock::now();
-    prepared.bvh =
-        build_bvh_embree(float_triangles(prepared.geometry), render_bvh_options(), a.builder == "embree-high");
+    prepared.bvh = build_bvh_embree(float_triangles(prepared.geometry, kernel_origin(prepared.scene)),
+                                    render_bvh_options(), a.builder == "embree-high");
     prepared.seconds.bvh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     prepared.packed = pack_scene(prepared.scene, prepared.geometry, prepared.lights, prepared.bvh);
   }

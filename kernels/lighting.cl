@@ -3,10 +3,13 @@
    One light sample at a time: the scalar kernel variant (PHONGCL_PACKETS=0, for kernel experiments); production
    renders use lighting_packet.cl. Used per pixel (flat, phong) and per vertex (gouraud). */
 
-/* smoothstep of SCENE_FORMAT.md "spot": t^2 (3 - 2t), t = clamp((x - a)/(b - a), 0, 1); a step when a == b. */
-inline float spot_factor(float cos_cutoff, float cos_inner, float c) {
-  if (cos_inner <= cos_cutoff) return (c >= cos_cutoff) ? 1.0f : 0.0f;
-  float t = clamp((c - cos_cutoff) / (cos_inner - cos_cutoff), 0.0f, 1.0f);
+/* The spot factor of SCENE_FORMAT.md "spot" in half-angle form (docs/ROBUSTNESS.md "Cones"): with u = -l and
+   the packed axis a (negated for a wide cone), q = |u - a|^2 is 2(1 - c) for a narrow cone and 2(1 + c) for a
+   wide one, exact to float precision however close c is to 1 or -1, where c itself would round to +-1.
+   m = sign (k - q) is then (c - cos cutoff) * 2, and t = m / w the smoothstep's argument; w == 0: a step. */
+inline float spot_factor(float m, float w) {
+  if (!(w > 0.0f)) return (m >= 0.0f) ? 1.0f : 0.0f;
+  float t = clamp(m / w, 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
 }
 
@@ -37,7 +40,10 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
     if (!(k > 0.0f)) continue;
 #if PHONGCL_HAS_SPOT
     if (kind == PCL_LIGHT_SPOT) {
-      float f = spot_factor(L->cos_cutoff, L->cos_inner, dot(vload3(0, L->axis), -l));
+      float3 e = l + vload3(0, L->axis); /* -(u - a) */
+      float m = dot(e, e);
+      m = (L->flags & PCL_LIGHT_FLAG_WIDE_CONE) ? m - L->cone_k : L->cone_k - m;
+      float f = spot_factor(m, L->cone_w);
       if (f == 0.0f) continue;
       I *= f;
     }

@@ -13,12 +13,12 @@ inline uint count_lanes(int16 m) {
   return (uint)(-(c.x + c.y));
 }
 
-inline float16 spot_factor16(float16 cos_cutoff, float16 cos_inner, float16 c) {
-  float16 width = cos_inner - cos_cutoff;
-  float16 t = clamp((c - cos_cutoff) / select(width, (float16)(1.0f), width <= 0.0f), 0.0f, 1.0f);
+/* spot_factor() (lighting.cl) of 16 lanes: m = 2 (c - cos cutoff) from the half-angle form, w the ramp width. */
+inline float16 spot_factor16(float16 m, float16 w) {
+  float16 t = clamp(m / select(w, (float16)(1.0f), w <= 0.0f), 0.0f, 1.0f);
   float16 smooth = t * t * (3.0f - 2.0f * t);
-  float16 step = select((float16)(0.0f), (float16)(1.0f), c >= cos_cutoff);
-  return select(smooth, step, width <= 0.0f);
+  float16 step = select((float16)(0.0f), (float16)(1.0f), m >= 0.0f);
+  return select(smooth, step, w <= 0.0f);
 }
 
 /* The same as direct_lighting() (lighting.cl), lights as PCL_LF_* chunks, shadow rays through the packet BVH. */
@@ -52,13 +52,17 @@ inline float3 direct_lighting_packet(const SceneRefs* s, const ShadingPoint* p, 
     int16 active = (LF(PCL_LF_VALID) != 0.0f) & (k > 0.0f);
     if (!any(active)) continue;
     float16 scale = (float16)(1.0f);
-    float16 cl = -(ax * lx + ay * ly + az * lz); /* axis . (-l) */
 #if PHONGCL_HAS_SPOT
-    scale = select(scale, spot_factor16(LF(PCL_LF_COS_CUTOFF), LF(PCL_LF_COS_INNER), cl),
-                   kind == (float16)((float)PCL_LIGHT_SPOT));
+    {
+      /* q = |u - a|^2 with u = -l (lighting.cl's spot_factor) */
+      float16 ex = lx + ax, ey = ly + ay, ez = lz + az;
+      float16 m = LF(PCL_LF_CONE_SIGN) * (LF(PCL_LF_CONE_K) - (ex * ex + ey * ey + ez * ez));
+      scale = select(scale, spot_factor16(m, LF(PCL_LF_CONE_W)), kind == (float16)((float)PCL_LIGHT_SPOT));
+    }
 #endif
 #if PHONGCL_HAS_EMITTER
     {
+      float16 cl = -(ax * lx + ay * ly + az * lz); /* axis . (-l) */
       float16 ce = select(cl, fabs(cl), LF(PCL_LF_TWO_SIDED) != 0.0f);
       scale = select(scale, ce, kind == (float16)((float)PCL_LIGHT_EMITTER));
     }

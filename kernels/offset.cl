@@ -1,17 +1,16 @@
-/* Shadow-ray origins off the surface: Waechter and Binder 2019, "A Fast and Robust Method for Avoiding
-   Self-Intersection" (Ray Tracing Gems, chapter 6): move p along n by a fixed number of float ulps (integer
-   offset of the bit pattern), or by a fixed distance near the origin where ulps vanish. */
+/* Shadow-ray origins off the surface (docs/ROBUSTNESS.md "Offsets"): P moves along the unit normal n by
+   PHONGCL_OFFSET times the largest camera-relative coordinate magnitude m of the vertices P was computed from (the
+   hit triangle's three, or a vertex's whole fan for gouraud; the host puts it in the w of the vertex positions and
+   primary_hits in PclHit.geometric[3]). P's rounding error is a few float ulps of m, so 2^-18 m (32 to 64 ulps of m)
+   clears it, as the integer-ulp offset of Waechter and Binder 2019 (Ray Tracing Gems, ch. 6) does per coordinate;
+   being proportional to m and not to a power of two, it scales with the scene, and camera-relative coordinates
+   make it independent of where the scene is. Measured (docs/ROBUSTNESS.md): 2^-23 m leaves acne on a sphere lit
+   at 2 degrees; 2^-16 m moves contact shadows enough to disagree with the independent renderings of the format's
+   conformance scenes on 1.4 % of one image's pixels. */
 
-#define PHONGCL_ORIGIN (1.0f / 32.0f)
-#define PHONGCL_FLOAT_SCALE (1.0f / 65536.0f)
-#define PHONGCL_INT_SCALE 256.0f
+#define PHONGCL_OFFSET 0x1p-18f
 
-inline float offset_component(float p, float n) {
-  int of = (int)(PHONGCL_INT_SCALE * n);
-  float pi = as_float(as_int(p) + ((p < 0.0f) ? -of : of));
-  return (fabs(p) < PHONGCL_ORIGIN) ? p + PHONGCL_FLOAT_SCALE * n : pi;
-}
+inline float3 offset_ray_origin(float3 p, float3 n, float m) { return p + (PHONGCL_OFFSET * m) * n; }
 
-inline float3 offset_ray_origin(float3 p, float3 n) {
-  return (float3)(offset_component(p.x, n.x), offset_component(p.y, n.y), offset_component(p.z, n.z));
-}
+/* max(|x|, |y|, |z|) */
+inline float max_abs3(float3 v) { return fmax(fmax(fabs(v.x), fabs(v.y)), fabs(v.z)); }

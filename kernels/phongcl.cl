@@ -75,7 +75,8 @@ __kernel void primary_hits(PclCamera cam, uint row0, __global const PclBvhNode* 
 #endif
   vstore4((float4)(P, 1.0f), 0, out->position);
   vstore4((float4)(N, 0.0f), 0, out->normal);
-  vstore4((float4)(Ng, 0.0f), 0, out->geometric);
+  /* w: the magnitude the shadow-ray offset scales with (offset.cl). */
+  vstore4((float4)(Ng, fmax(fmax(max_abs3(v0), max_abs3(v1)), max_abs3(v2))), 0, out->geometric);
   vstore4((float4)(h.bary, back ? 1.0f : 0.0f), 0, out->bary);
   out->triangle = h.triangle;
   out->object = t.object;
@@ -96,7 +97,8 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   if (i >= vertex_count) return;
   uint v = vertex_list[i];
   SceneRefs s = {nodes, tri_verts, lights, light_count, packet_nodes, light_soa, light_chunks};
-  float3 P = vpos[v].xyz;
+  float4 P4 = vpos[v];
+  float3 P = P4.xyz; /* w: the offset magnitude of the vertex's fan (offset.cl) */
   float3 n = vnormals[v].xyz;
   __global const PclObject* ob = &objects[vertex_object[i]];
   float3 kd = vload3(0, ob->kd);
@@ -110,7 +112,7 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
     out[2 * i] = (float4)(0.0f, 0.0f, 0.0f, -1.0f);
     out[2 * i + 1] = (float4)(0.0f, 0.0f, 0.0f, -1.0f);
   } else {
-    float3 of = offset_ray_origin(P, n), ob_ = offset_ray_origin(P, -n);
+    float3 of = offset_ray_origin(P, n, P4.w), ob_ = offset_ray_origin(P, -n, P4.w);
     /* Vertex rays start at the vertex, offset along the (possibly negated) vertex normal. */
     float3 front = light_point(&s, shading_point(P, n, n, V, of, of, kd, ks, ob->shininess), &rays);
     float3 back = light_point(&s, shading_point(P, -n, -n, V, ob_, ob_, kd, ks, ob->shininess), &rays);
@@ -142,7 +144,8 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
   SceneRefs s = {nodes, tri_verts, lights, light_count, packet_nodes, light_soa, light_chunks};
   float3 P = vload3(0, h->position);
   float3 N = vload3(0, h->normal);
-  float3 Ng = vload3(0, h->geometric);
+  float4 Ng4 = vload4(0, h->geometric);
+  float3 Ng = Ng4.xyz;
   float4 b4 = vload4(0, h->bary);
   float3 b = b4.xyz;
   int back = b4.w != 0.0f;
@@ -169,12 +172,13 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
       float3 Lk = g.xyz;
       if (g.w < 0.0f) {
         /* Zero vertex normal: light the vertex with the hit face's geometric normal (SCENE_FORMAT.md). */
-        float3 Pv = vpos[v].xyz;
+        float4 Pv4 = vpos[v];
+        float3 Pv = Pv4.xyz;
         float3 kdv = kd;
 #if PHONGCL_VERTEX_COLORS
         if (ob->vertex_colors) kdv = vcolors[v].xyz;
 #endif
-        float3 o = offset_ray_origin(Pv, Ng);
+        float3 o = offset_ray_origin(Pv, Ng, Pv4.w);
         Lk = light_point(&s, shading_point(Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ks, ob->shininess), &rays);
       }
       c += bw[k] * Lk;
@@ -183,7 +187,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
 #endif
   {
     float3 V = normalize(eye - P);
-    float3 of = offset_ray_origin(P, Ng), obk = offset_ray_origin(P, -Ng);
+    float3 of = offset_ray_origin(P, Ng, Ng4.w), obk = offset_ray_origin(P, -Ng, Ng4.w);
     c = light_point(&s, shading_point(P, N, Ng, V, of, obk, kd, ks, ob->shininess), &rays);
   }
   c += ka * ambient.xyz;
@@ -204,7 +208,7 @@ __kernel void layout_probe(__global uint* out) {
   out[6] = __builtin_offsetof(PclBvhNode, count);
   out[7] = __builtin_offsetof(PclObject, shininess);
   out[8] = __builtin_offsetof(PclObject, vertex_colors);
-  out[9] = __builtin_offsetof(PclLight, cos_cutoff);
+  out[9] = __builtin_offsetof(PclLight, cone_k);
   out[10] = __builtin_offsetof(PclLight, flags);
   out[11] = __builtin_offsetof(PclCamera, width);
   out[12] = __builtin_offsetof(PclHit, triangle);

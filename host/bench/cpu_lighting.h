@@ -30,18 +30,10 @@ struct ShadingPoint {
   float shininess = 1.0f;
 };
 
-// kernels/offset.cl, bit for bit: p moved along n by 256 n ulps, or by n / 65536 within 1/32 of the origin.
-inline float offset_component(float p, float n) {
-  const int of = static_cast<int>(256.0f * n);
-  std::int32_t bits;
-  std::memcpy(&bits, &p, 4);
-  bits += (p < 0.0f) ? -of : of;
-  float pi;
-  std::memcpy(&pi, &bits, 4);
-  return (std::fabs(p) < 1.0f / 32.0f) ? p + (1.0f / 65536.0f) * n : pi;
-}
-inline glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n) {
-  return {offset_component(p.x, n.x), offset_component(p.y, n.y), offset_component(p.z, n.z)};
+// kernels/offset.cl, bit for bit: p moved along n by 2^-18 m, m the offset magnitude of the vertices it came from.
+inline glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float m) {
+  const float e = 0x1p-18f * m;
+  return {p.x + e * n.x, p.y + e * n.y, p.z + e * n.z};
 }
 
 // Direct lighting at a point (ambient excluded), as direct_lighting_packet(). `occluded(packet)` returns the mask of
@@ -69,14 +61,17 @@ glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occlu
       lz[i] = directional ? -az : dz / r;
       k[i] = p.N.x * lx[i] + p.N.y * ly[i] + p.N.z * lz[i];
       float sc = 1.0f;
-      const float cl = -(ax * lx[i] + ay * ly[i] + az * lz[i]);
-      if (f.has_spot && kind == static_cast<float>(PCL_LIGHT_SPOT)) {
-        const float cut = lf(PCL_LF_COS_CUTOFF, i), width = lf(PCL_LF_COS_INNER, i) - cut;
-        const float t = std::min(std::max((cl - cut) / (width <= 0.0f ? 1.0f : width), 0.0f), 1.0f);
-        sc = width <= 0.0f ? (cl >= cut ? 1.0f : 0.0f) : t * t * (3.0f - 2.0f * t);
+      if (f.has_spot && kind == static_cast<float>(PCL_LIGHT_SPOT)) {  // the half-angle form of lighting.cl
+        const float ex = lx[i] + ax, ey = ly[i] + ay, ez = lz[i] + az;
+        const float m = lf(PCL_LF_CONE_SIGN, i) * (lf(PCL_LF_CONE_K, i) - (ex * ex + ey * ey + ez * ez));
+        const float w = lf(PCL_LF_CONE_W, i);
+        const float t = std::min(std::max(m / (w <= 0.0f ? 1.0f : w), 0.0f), 1.0f);
+        sc = w <= 0.0f ? (m >= 0.0f ? 1.0f : 0.0f) : t * t * (3.0f - 2.0f * t);
       }
-      if (f.has_emitter && kind == static_cast<float>(PCL_LIGHT_EMITTER))
+      if (f.has_emitter && kind == static_cast<float>(PCL_LIGHT_EMITTER)) {
+        const float cl = -(ax * lx[i] + ay * ly[i] + az * lz[i]);
         sc = lf(PCL_LF_TWO_SIDED, i) != 0.0f ? std::fabs(cl) : cl;
+      }
       const bool on = lf(PCL_LF_VALID, i) != 0.0f && k[i] > 0.0f && sc > 0.0f;
       scale[i] = lf(PCL_LF_INVERSE_SQUARE, i) != 0.0f ? sc / r2 : sc;
       active |= on ? 1u << i : 0u;
@@ -155,6 +150,7 @@ std::array<glm::vec4, 2> cpu_gouraud_vertex(const PackedScene& s, std::size_t i,
   const std::uint32_t v = s.gouraud_vertices[i];
   const PclObject& ob = s.objects[s.gouraud_vertex_object[i]];
   const glm::vec3 P(s.positions[v]), n(s.normals[v]);
+  const float m = s.positions[v].w;
   if (!(glm::dot(n, n) > 0.0f)) return {glm::vec4(0, 0, 0, -1), glm::vec4(0, 0, 0, -1)};
   ShadingPoint p;
   p.P = P;
@@ -163,10 +159,10 @@ std::array<glm::vec4, 2> cpu_gouraud_vertex(const PackedScene& s, std::size_t i,
   p.ks = load3(ob.ks);
   p.shininess = ob.shininess;
   p.N = p.Ng = n;
-  p.origin_front = p.origin_back = offset_ray_origin(P, n);
+  p.origin_front = p.origin_back = offset_ray_origin(P, n, m);
   const glm::vec3 front = cpu_direct_lighting(s, p, occluded, shadow_rays);
   p.N = p.Ng = -n;
-  p.origin_front = p.origin_back = offset_ray_origin(P, -n);
+  p.origin_front = p.origin_back = offset_ray_origin(P, -n, m);
   const glm::vec3 back = cpu_direct_lighting(s, p, occluded, shadow_rays);
   return {glm::vec4(front, 0.0f), glm::vec4(back, 0.0f)};
 }
@@ -206,15 +202,15 @@ glm::vec3 cpu_shade(const PackedScene& s, const PclHit& h, const std::vector<glm
         pv.N = p.Ng;
         pv.V = unit(eye - pv.P);
         if (colours) pv.kd = glm::vec3(s.colors[v]);
-        pv.origin_front = pv.origin_back = offset_ray_origin(pv.P, p.Ng);
+        pv.origin_front = pv.origin_back = offset_ray_origin(pv.P, p.Ng, s.positions[v].w);
         lk = cpu_direct_lighting(s, pv, occluded, shadow_rays);
       }
       c += b[k] * lk;
     }
   } else {
     p.V = unit(eye - p.P);
-    p.origin_front = offset_ray_origin(p.P, p.Ng);
-    p.origin_back = offset_ray_origin(p.P, -p.Ng);
+    p.origin_front = offset_ray_origin(p.P, p.Ng, h.geometric[3]);
+    p.origin_back = offset_ray_origin(p.P, -p.Ng, h.geometric[3]);
     c = cpu_direct_lighting(s, p, occluded, shadow_rays);
   }
   return c + ka * glm::vec3(s.ambient);

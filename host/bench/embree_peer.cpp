@@ -143,6 +143,8 @@ glm::vec3 camera_direction(const PclCamera& c, std::uint32_t x, std::uint32_t y)
   return unit(load3(c.forward) + sx * load3(c.right) + sy * load3(c.up));
 }
 
+float max_abs(const glm::vec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
+
 // The primary_hits kernel's hit record from an Embree closest hit.
 PclHit hit_record(const PackedScene& s, const RTCRayHit& rh) {
   PclHit h{};
@@ -167,6 +169,7 @@ PclHit hit_record(const PackedScene& s, const RTCRayHit& rh) {
     h.position[k] = P[k];
     h.normal[k] = N[k];
     h.geometric[k] = Ng[k];
+    h.geometric[3] = std::max({max_abs(v0), max_abs(v1), max_abs(v2)});  // the offset magnitude (offset.cl)
     h.bary[k] = b[k];
   }
   h.position[3] = 1.0f;

@@ -21,22 +21,15 @@ namespace {
 
 using glm::dvec3;
 
-// Shadow-ray origins leave the surface by the rule the kernels use (Waechter and Binder 2019, "A Fast and Robust
-// Method for Avoiding Self-Intersection", Ray Tracing Gems ch. 6): each coordinate moves along the normal by
-// trunc(256 n_i) float ulps of itself, or by n_i / 65536 within 1/32 of the origin. The contract leaves the offset
-// open ("an offset that prevents self-intersection"), and the offset is a modelling choice rather than an arithmetic
-// precision: measured on the bunny of ../shared/reference/example.json, a 1e-9 relative offset (an earlier choice
-// here) disagreed with the independent implementation on 0.31 % of the pixels, where shadow rays leave from behind
-// the geometric plane (N.l > 0 > Ng.l) and graze the neighbouring triangles; with the float-ulp rule both agree.
-// Evaluated in double; the arithmetic that follows stays double.
-double float_ulp_offset(double p, double n) {
-  if (std::abs(p) < 1.0 / 32.0) return p + n / 65536.0;
-  const double steps = std::trunc(256.0 * n);
-  return p + steps * std::ldexp(1.0, std::ilogb(p) - 23);
-}
-dvec3 offset_origin(const dvec3& p, const dvec3& n) {
-  return {float_ulp_offset(p.x, n.x), float_ulp_offset(p.y, n.y), float_ulp_offset(p.z, n.z)};
-}
+// Shadow-ray origins leave the surface by the rule the kernels use (docs/ROBUSTNESS.md "Offsets"): along the unit
+// normal by 2^-18 m, m the largest coordinate magnitude, relative to the eye, of the vertices the point comes from
+// (the hit triangle's three; for a gouraud vertex, its fan's). The contract leaves the offset open ("an offset
+// that prevents self-intersection"), and the offset is a modelling choice rather than an arithmetic precision:
+// shadow rays that leave from behind the geometric plane (N.l > 0 > Ng.l) graze the neighbouring triangles, and
+// there the offset decides; with the kernels' rule the two agree there too. Being proportional to distances, the
+// rule does not change when the scene is moved or scaled. Evaluated in double, in world coordinates.
+dvec3 offset_origin(const dvec3& p, const dvec3& n, double m) { return p + std::ldexp(m, -18) * n; }
+double max_abs(const dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 // SCENE_FORMAT.md "Lights": shadow hits closer to the light than 1e-4 r are ignored.
 constexpr double light_gap = 1e-4;
 
@@ -57,6 +50,7 @@ struct Context {
   const ExpandedLights& lights;
   const ref::Accel& accel;
   dvec3 eye;
+  std::vector<double> fan_magnitude;  // per vertex: max over its triangles of their vertices' |p - eye|_inf
 };
 
 // The material terms at one shading point.
@@ -70,13 +64,14 @@ struct ShadowOrigin {
   dvec3 point{0.0};
   dvec3 normal{0.0};        // unit: the geometric normal (per-pixel) or the vertex normal (gouraud)
   bool side_of_light = true;  // per-pixel: leave on the side of the plane facing the light; gouraud: along +normal
+  double magnitude = 0.0;     // the offset's m (offset_origin)
 };
 
 bool blocked(const Context& ctx, const ShadowOrigin& so, const dvec3& l, const LightSample& s, double r) {
   // Per pixel: the side of the geometric plane facing the light (a light exactly in the plane counts as the +Ng
   // side); gouraud: along the vertex normal.
-  const dvec3 origin = offset_origin(so.point, (!so.side_of_light || glm::dot(so.normal, l) >= 0.0) ? so.normal
-                                                                                                    : -so.normal);
+  const dvec3 origin = offset_origin(
+      so.point, (!so.side_of_light || glm::dot(so.normal, l) >= 0.0) ? so.normal : -so.normal, so.magnitude);
   if (s.kind == SampleKind::directional) {
     const ref::Ray ray(origin, l);
     return ctx.accel.any_hit(ray, 0.0, std::numeric_limits<double>::infinity());
@@ -181,7 +176,7 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
       }
       const dvec3 vv = safe_normalize(ctx.eye - pv, nv);
       const Surface s{obj.vertex_colors ? g.colors[vi] : mat.kd, mat.ks, mat.shininess};
-      const ShadowOrigin so{pv, nv, false};
+      const ShadowOrigin so{pv, nv, false, ctx.fan_magnitude[vi]};
       sum += b[i] * direct_lighting(ctx, pv, nv, vv, s, so);
     }
     return sum + ambient;
@@ -194,7 +189,8 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
     n = safe_normalize(back ? -sn : sn, ng);
   }
   const Surface s{kd, mat.ks, mat.shininess};
-  const ShadowOrigin so{p, ng, true};
+  const double m = std::max({max_abs(p0 - ctx.eye), max_abs(p1 - ctx.eye), max_abs(p2 - ctx.eye)});
+  const ShadowOrigin so{p, ng, true, m};
   return direct_lighting(ctx, p, n, v, s, so) + ambient;
 }
 
@@ -222,7 +218,14 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
     PHONGCL_CHECK(obj < geometry.objects.size(), "reference renderer: object index out of range");
 
   const ref::Accel accel(geometry.positions, geometry.triangles);
-  const Context ctx{scene, geometry, lights, accel, cam.eye};
+  Context ctx{scene, geometry, lights, accel, cam.eye, {}};
+  std::vector<double> own(geometry.positions.size());
+  for (std::size_t i = 0; i < own.size(); ++i) own[i] = max_abs(geometry.positions[i] - cam.eye);
+  ctx.fan_magnitude = own;
+  for (const auto& t : geometry.triangles) {
+    const double m = std::max({own[t[0]], own[t[1]], own[t[2]]});
+    for (std::uint32_t v : t) ctx.fan_magnitude[v] = std::max(ctx.fan_magnitude[v], m);
+  }
 
   // SCENE_FORMAT.md "Camera", in double.
   const dvec3 f = glm::normalize(cam.target - cam.eye);

@@ -11,7 +11,7 @@ static_assert(sizeof(PclBvhNode) == 32 && offsetof(PclBvhNode, first) == 12 && o
 static_assert(sizeof(PclTriangle) == 16 && offsetof(PclTriangle, object) == 12);
 static_assert(sizeof(PclObject) == 64 && offsetof(PclObject, shininess) == 48 &&
               offsetof(PclObject, vertex_colors) == 56);
-static_assert(sizeof(PclLight) == 64 && offsetof(PclLight, axis) == 32 && offsetof(PclLight, cos_cutoff) == 48 &&
+static_assert(sizeof(PclLight) == 64 && offsetof(PclLight, axis) == 32 && offsetof(PclLight, cone_k) == 48 &&
               offsetof(PclLight, flags) == 60);
 static_assert(sizeof(PclCamera) == 80 && offsetof(PclCamera, width) == 64);
 static_assert(sizeof(PclHit) == 80 && offsetof(PclHit, triangle) == 64 && offsetof(PclHit, object) == 68);
@@ -22,7 +22,7 @@ std::vector<unsigned> expected_layout() {
   return {sizeof(PclBvhNode),           sizeof(PclTriangle),          sizeof(PclObject),
           sizeof(PclLight),             sizeof(PclCamera),            sizeof(PclHit),
           offsetof(PclBvhNode, count),  offsetof(PclObject, shininess), offsetof(PclObject, vertex_colors),
-          offsetof(PclLight, cos_cutoff), offsetof(PclLight, flags),  offsetof(PclCamera, width),
+          offsetof(PclLight, cone_k),   offsetof(PclLight, flags),  offsetof(PclCamera, width),
           offsetof(PclHit, triangle),   offsetof(PclHit, object),     offsetof(PclBvhNode, bmax),
           offsetof(PclLight, axis),     sizeof(PclBvh4Node),          offsetof(PclBvh4Node, bmax_x),
           offsetof(PclBvh4Node, child), offsetof(PclBvh4Node, count)};

@@ -16,6 +16,9 @@ void store3(float* dst, const glm::dvec3& v) {
   dst[2] = static_cast<float>(v.z);
 }
 glm::vec4 to_vec4(const glm::dvec3& v) { return glm::vec4(glm::vec3(v), 0.0f); }
+// A world position relative to the origin, rounded to float after the subtraction.
+glm::vec3 relative(const glm::dvec3& p, const glm::dvec3& origin) { return glm::vec3(p - origin); }
+float max_abs(const glm::vec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
 
 // Spreads the low 10 bits of v to every third bit (Morton code helper).
 std::uint32_t spread_bits(std::uint32_t v) {
@@ -63,14 +66,14 @@ std::vector<std::uint32_t> packet_order(const ExpandedLights& lights) {
   return order;
 }
 
-PclCamera pack_camera(const Camera& c) {
+PclCamera pack_camera(const Camera& c, const glm::dvec3& origin) {
   const glm::dvec3 f = glm::normalize(c.target - c.eye);
   const glm::dvec3 r = glm::normalize(glm::cross(f, c.up));
   const glm::dvec3 u = glm::cross(r, f);
   const double ty = std::tan(glm::radians(c.fov_y) / 2.0);
   const double tx = ty * c.width / c.height;
   PclCamera cam{};
-  store3(cam.eye, c.eye);
+  store3(cam.eye, c.eye - origin);
   store3(cam.forward, f);
   store3(cam.right, r * tx);
   store3(cam.up, u * ty);
@@ -79,16 +82,17 @@ PclCamera pack_camera(const Camera& c) {
   return cam;
 }
 
-std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& g) {
+std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& g, const glm::dvec3& origin) {
   std::vector<std::array<glm::vec3, 3>> out(g.triangles.size());
   for (std::size_t i = 0; i < g.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) out[i][k] = glm::vec3(g.positions[g.triangles[i][k]]);
+    for (int k = 0; k < 3; ++k) out[i][k] = relative(g.positions[g.triangles[i][k]], origin);
   return out;
 }
 
 PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const ExpandedLights& lights, const Bvh& bvh) {
   PackedScene p;
-  p.camera = pack_camera(scene.camera);
+  p.origin = kernel_origin(scene);
+  p.camera = pack_camera(scene.camera, p.origin);
   p.features = scene_features(scene, g, lights);
   p.nodes = bvh.nodes;
   if (p.features.shadows) {
@@ -105,7 +109,7 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
   for (std::size_t i = 0; i < bvh.triangle_order.size(); ++i) {
     const std::uint32_t src = bvh.triangle_order[i];
     const auto& t = g.triangles[src];
-    for (int k = 0; k < 3; ++k) p.tri_verts[3 * i + k] = glm::vec4(glm::vec3(g.positions[t[k]]), 0.0f);
+    for (int k = 0; k < 3; ++k) p.tri_verts[3 * i + k] = glm::vec4(relative(g.positions[t[k]], p.origin), 0.0f);
     p.triangles[i] = PclTriangle{{t[0], t[1], t[2]}, g.triangle_object[src]};
   }
 
@@ -122,8 +126,19 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
     p.objects.push_back(po);
   }
 
+  // Positions with, in w, the largest coordinate magnitude over the vertex's fan (its triangles' vertices): the
+  // shadow-ray offset of gouraud's vertex rays scales with it (kernels/offset.cl).
   p.positions.reserve(g.positions.size());
-  for (const auto& v : g.positions) p.positions.push_back(to_vec4(v));
+  std::vector<float> own(g.positions.size());
+  for (std::size_t i = 0; i < g.positions.size(); ++i) {
+    const glm::vec3 r = relative(g.positions[i], p.origin);
+    own[i] = max_abs(r);
+    p.positions.emplace_back(r, own[i]);
+  }
+  for (const auto& t : g.triangles) {
+    const float m = std::max({own[t[0]], own[t[1]], own[t[2]]});
+    for (std::uint32_t v : t) p.positions[v].w = std::max(p.positions[v].w, m);
+  }
   if (p.features.phong_shading || p.features.gouraud) {
     p.normals.reserve(g.normals.size());
     for (const auto& n : g.normals) p.normals.push_back(to_vec4(n));
@@ -152,13 +167,23 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
   for (std::uint32_t index : packet_order(lights)) {
     const LightSample& s = lights.samples[index];
     PclLight l{};
-    store3(l.position, s.position);
+    store3(l.position, s.kind == SampleKind::directional ? s.position : s.position - p.origin);
     store3(l.intensity, s.intensity);
     store3(l.axis, s.axis);
-    l.cos_cutoff = static_cast<float>(s.cos_cutoff);
-    l.cos_inner = static_cast<float>(s.cos_inner);
     l.kind = static_cast<pcl_uint>(s.kind);
     l.flags = (s.inverse_square ? PCL_LIGHT_FLAG_INVERSE_SQUARE : 0u) | (s.two_sided ? PCL_LIGHT_FLAG_TWO_SIDED : 0u);
+    if (s.kind == SampleKind::spot) {
+      // The cone in half-angle form (kernels/lighting.cl spot_factor, docs/ROBUSTNESS.md): c >= cos(cutoff) is
+      // |u - a|^2 <= 2(1 - cos cutoff) for a narrow cone, |u + a|^2 >= 2(1 + cos cutoff) for a wide one; the
+      // constants come from the double cosines, where 1 -+ cos keeps 8 digits even at 0.01 or 179.99 degrees.
+      const bool wide = s.cos_cutoff < 0.0;
+      l.cone_k = static_cast<float>(wide ? 2.0 * (1.0 + s.cos_cutoff) : 2.0 * (1.0 - s.cos_cutoff));
+      l.cone_w = static_cast<float>(2.0 * (s.cos_inner - s.cos_cutoff));
+      if (wide) {
+        store3(l.axis, -s.axis);
+        l.flags |= PCL_LIGHT_FLAG_WIDE_CONE;
+      }
+    }
     p.lights.push_back(l);
   }
   p.light_chunks = static_cast<std::uint32_t>((p.lights.size() + PCL_PACKET - 1) / PCL_PACKET);
@@ -172,8 +197,9 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
       set(PCL_LF_IR + k, l.intensity[k]);
       set(PCL_LF_AX + k, l.axis[k]);
     }
-    set(PCL_LF_COS_CUTOFF, l.cos_cutoff);
-    set(PCL_LF_COS_INNER, l.cos_inner);
+    set(PCL_LF_CONE_K, l.cone_k);
+    set(PCL_LF_CONE_W, l.cone_w);
+    set(PCL_LF_CONE_SIGN, (l.flags & PCL_LIGHT_FLAG_WIDE_CONE) ? -1.0f : 1.0f);
     set(PCL_LF_KIND, static_cast<float>(l.kind));
     set(PCL_LF_INVERSE_SQUARE, (l.flags & PCL_LIGHT_FLAG_INVERSE_SQUARE) ? 1.0f : 0.0f);
     set(PCL_LF_TWO_SIDED, (l.flags & PCL_LIGHT_FLAG_TWO_SIDED) ? 1.0f : 0.0f);

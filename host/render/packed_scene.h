@@ -16,7 +16,10 @@
 
 namespace phongcl {
 
+// Every position is camera-relative (docs/ROBUSTNESS.md): world position - origin, subtracted in double and only
+// then rounded to float, so precision follows the distance from the eye, not from the world's origin.
 struct PackedScene {
+  glm::dvec3 origin{0.0};  // the world position of the kernels' (0, 0, 0): the eye
   PclCamera camera{};
   KernelFeatures features;
   std::vector<PclBvhNode> nodes;       // binary BVH: primary rays, the scalar light loop, packets-bvh2
@@ -24,7 +27,7 @@ struct PackedScene {
   std::vector<glm::vec4> tri_verts;    // 3 per triangle, BVH order
   std::vector<PclTriangle> triangles;  // BVH order
   std::vector<PclObject> objects;
-  std::vector<glm::vec4> positions;    // render vertices (world space)
+  std::vector<glm::vec4> positions;    // render vertices; w: the offset magnitude of the vertex's fan (offset.cl)
   std::vector<glm::vec4> normals;      // empty unless phong or gouraud shading is used
   std::vector<glm::vec4> colors;       // empty unless vertex colours are used
   std::vector<PclLight> lights;
@@ -36,8 +39,8 @@ struct PackedScene {
   glm::vec4 ambient{0.0f}, background{0.0f};
 };
 
-// The camera of SCENE_FORMAT.md "Camera", computed in double and stored as float.
-PclCamera pack_camera(const Camera& camera);
+// The camera of SCENE_FORMAT.md "Camera", computed in double and stored as float, its eye relative to origin.
+PclCamera pack_camera(const Camera& camera, const glm::dvec3& origin);
 
 PackedScene pack_scene(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights,
                        const Bvh& bvh);
@@ -45,7 +48,10 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& geometry, const 
 // The order the kernels get light samples in: each light's samples grouped, in Morton order of position.
 std::vector<std::uint32_t> packet_order(const ExpandedLights& lights);
 
-// World-space float triangles in original order (the BVH builder's input).
-std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& geometry);
+// The camera-relative float triangles the kernels trace, in original order (the BVH builder's input).
+std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& geometry, const glm::dvec3& origin);
+
+// The origin of a scene's camera-relative coordinates.
+inline glm::dvec3 kernel_origin(const Scene& scene) { return scene.camera.eye; }
 
 }  // namespace phongcl

@@ -23,7 +23,7 @@ PreparedScene prepare_from(Scene scene, double read_seconds) {
   p.lights = expand_lights(p.scene);
   p.seconds.lights = since(t0);
   t0 = Clock::now();
-  p.bvh = build_bvh(float_triangles(p.geometry), render_bvh_options());
+  p.bvh = build_bvh(float_triangles(p.geometry, kernel_origin(p.scene)), render_bvh_options());
   p.seconds.bvh = since(t0);
   p.packed = pack_scene(p.scene, p.geometry, p.lights, p.bvh);
   return p;

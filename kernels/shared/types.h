@@ -57,9 +57,11 @@ typedef struct {
 typedef struct {
   float position[4];  /* xyz */
   float intensity[4]; /* rgb */
-  float axis[4];      /* spot: cone direction; directional: direction of travel; emitter: unit normal */
-  float cos_cutoff;
-  float cos_inner;
+  float axis[4];      /* spot: cone direction (negated for a wide cone); directional: direction of travel;
+                         emitter: unit normal */
+  float cone_k;       /* spot: the cone in half-angle form (host/render/packed_scene.cpp, docs/ROBUSTNESS.md):
+                         2(1 - cos cutoff), or 2(1 + cos cutoff) for a wide cone (cutoff > 90) */
+  float cone_w;       /* spot: 2(cos(cutoff - soft_edge) - cos cutoff), the soft ramp's width; 0: a hard edge */
   pcl_uint kind;  /* PCL_LIGHT_* */
   pcl_uint flags; /* PCL_LIGHT_FLAG_* */
 } PclLight; /* 64 bytes */
@@ -70,6 +72,7 @@ typedef struct {
 #define PCL_LIGHT_EMITTER 3u
 #define PCL_LIGHT_FLAG_INVERSE_SQUARE 1u
 #define PCL_LIGHT_FLAG_TWO_SIDED 2u
+#define PCL_LIGHT_FLAG_WIDE_CONE 4u /* spot: cone_k and axis are of the wide form */
 
 /* Light samples for the packet kernels, structure of arrays in chunks of 16: chunk c, field f is the 16 floats at
    (c * PCL_LF_COUNT + f) * 16. Kinds and flags are stored as small whole floats; padding lanes have valid = 0. */
@@ -82,16 +85,19 @@ typedef struct {
 #define PCL_LF_AX 6
 #define PCL_LF_AY 7
 #define PCL_LF_AZ 8
-#define PCL_LF_COS_CUTOFF 9
-#define PCL_LF_COS_INNER 10
+#define PCL_LF_CONE_K 9
+#define PCL_LF_CONE_W 10
 #define PCL_LF_KIND 11
 #define PCL_LF_INVERSE_SQUARE 12
 #define PCL_LF_TWO_SIDED 13
 #define PCL_LF_VALID 14
+#define PCL_LF_CONE_SIGN 15 /* spot: 1, or -1 for a wide cone */
 #define PCL_LF_COUNT 16
 #define PCL_PACKET 16
 
-/* The camera of SCENE_FORMAT.md "Camera", precomputed on the host. */
+/* The camera of SCENE_FORMAT.md "Camera", precomputed on the host. Kernels work in camera-relative coordinates
+   (docs/ROBUSTNESS.md): every position they get is world position - eye, rounded to float after the subtraction,
+   so the eye is (0, 0, 0) in renders. */
 typedef struct {
   float eye[4];
   float forward[4]; /* f */
@@ -104,9 +110,10 @@ typedef struct {
 
 /* Primary hit record, one per pixel (the wavefront's hit buffer). */
 typedef struct {
-  float position[4]; /* xyz: world-space hit point from barycentrics; w: 1 hit, 0 miss */
+  float position[4]; /* xyz: hit point from barycentrics (camera-relative); w: 1 hit, 0 miss */
   float normal[4];   /* shading normal, facing the viewer */
-  float geometric[4];/* unit geometric normal, facing the viewer */
+  float geometric[4];/* xyz: unit geometric normal, facing the viewer; w: the shadow-ray offset magnitude
+                        (kernels/offset.cl) */
   float bary[4];     /* b0, b1, b2, w: 1 for a back-face hit */
   pcl_uint triangle; /* index in BVH order */
   pcl_uint object;
