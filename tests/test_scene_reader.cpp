@@ -297,6 +297,59 @@ TEST(SceneReader, DefaultsAreApplied) {
   EXPECT_EQ(scene.lights[8].json_path, "/lights/8");
 }
 
+// SCENE_FORMAT.md "Anisotropic highlights" and render.supersampling: values, defaults, and every bad input named by
+// its JSON path.
+TEST(SceneReader, AnisotropyAndSupersampling) {
+  const Scene plain = parse(base_scene());
+  EXPECT_EQ(plain.render.supersampling, 1);
+  EXPECT_FALSE(plain.materials[0].anisotropic);
+  EXPECT_FALSE(plain.materials[1].anisotropic);
+
+  Json json = base_scene();
+  json["render"] = {{"supersampling", 4}};
+  json["materials"]["a"]["anisotropy"] = {{"axis", {0, 2, 0.5}}, {"shininess_u", 8}, {"shininess_v", 256.5}};
+  const Scene scene = parse(json);
+  EXPECT_EQ(scene.render.supersampling, 4);
+  const Material& a = scene.materials[0];
+  EXPECT_TRUE(a.anisotropic);
+  EXPECT_EQ(a.anisotropy.axis, dvec3(0, 2, 0.5));  // object space, not normalised by the reader
+  EXPECT_EQ(a.anisotropy.shininess_u, 8.0);
+  EXPECT_EQ(a.anisotropy.shininess_v, 256.5);
+  EXPECT_FALSE(scene.materials[1].anisotropic);
+
+  auto with_anisotropy = [](Json& j) {
+    j["materials"]["a"]["anisotropy"] = {{"axis", {1, 0, 0}}, {"shininess_u", 8}, {"shininess_v", 64}};
+  };
+  // A material with both is ambiguous: the format forbids it, and the message says why.
+  const std::string both = expect_error(
+      [&](Json& j) {
+        with_anisotropy(j);
+        j["materials"]["a"]["shininess"] = 32;
+      },
+      "/materials/a/shininess");
+  EXPECT_NE(both.find("must not give \"shininess\""), std::string::npos) << both;
+  expect_error([&](Json& j) { with_anisotropy(j); j["materials"]["a"]["anisotropy"]["axis"] = {0, 0, 0}; },
+               "/materials/a/anisotropy/axis");
+  expect_error([&](Json& j) { with_anisotropy(j); j["materials"]["a"]["anisotropy"]["axis"] = {1, 0}; },
+               "/materials/a/anisotropy/axis");
+  for (double s : {0.0, -2.0}) {
+    expect_error([&](Json& j) { with_anisotropy(j); j["materials"]["a"]["anisotropy"]["shininess_u"] = s; },
+                 "/materials/a/anisotropy/shininess_u");
+    expect_error([&](Json& j) { with_anisotropy(j); j["materials"]["a"]["anisotropy"]["shininess_v"] = s; },
+                 "/materials/a/anisotropy/shininess_v");
+  }
+  expect_error([&](Json& j) { with_anisotropy(j); j["materials"]["a"]["anisotropy"].erase("shininess_v"); },
+               "/materials/a/anisotropy/shininess_v");
+  expect_error([&](Json& j) { with_anisotropy(j); j["materials"]["a"]["anisotropy"].erase("axis"); },
+               "/materials/a/anisotropy/axis");
+  expect_error([&](Json& j) { with_anisotropy(j); j["materials"]["a"]["anisotropy"]["shininess"] = 3; },
+               "/materials/a/anisotropy/shininess");
+  expect_error([](Json& j) { j["materials"]["a"]["anisotropy"] = 1; }, "/materials/a/anisotropy");
+  for (int k : {0, -1, 17}) expect_error([&](Json& j) { j["render"] = {{"supersampling", k}}; }, "/render/supersampling");
+  expect_error([](Json& j) { j["render"] = {{"supersampling", 2.5}}; }, "/render/supersampling");
+  expect_error([](Json& j) { j["render"] = {{"supersampling", true}}; }, "/render/supersampling");
+}
+
 TEST(SceneReader, PathsAreResolvedAgainstTheSceneFolder) {
   const Scene scene = parse(base_scene());
   EXPECT_EQ(scene.objects[0].mesh, std::filesystem::path("/scenes/meshes/thing.off"));

@@ -28,6 +28,13 @@ struct RenderSettings {
   bool shadows = true;
   dvec3 ambient{0.0}, background{0.0};
   SpecularModel specular_model = SpecularModel::phong;
+  int supersampling = 1;  // k: k x k camera rays per pixel, box-filtered (SCENE_FORMAT.md "Camera")
+};
+
+// SCENE_FORMAT.md "Anisotropic highlights": the exponents along and across the object-space axis.
+struct Anisotropy {
+  dvec3 axis{1.0, 0.0, 0.0};  // object space, non-zero (not normalised)
+  double shininess_u = 1.0, shininess_v = 1.0;
 };
 
 struct Material {
@@ -35,6 +42,8 @@ struct Material {
   dvec3 ka{0.0}, kd{0.0}, ks{0.0};
   double shininess = 1.0;
   bool vertex_colors = false;
+  bool anisotropic = false;  // `anisotropy` given: it replaces the specular factor (and `shininess` is absent)
+  Anisotropy anisotropy;
 };
 
 // SCENE_FORMAT.md "transform": M = T * Rz(c) * Ry(b) * Rx(a) * S for rotate [a, b, c] (degrees).

@@ -289,7 +289,7 @@ Camera read_camera(const JsonValue& value) {
 }
 
 RenderSettings read_render(const JsonValue& value) {
-  const JsonObject obj = value.object({"shadows", "ambient", "background", "specular_model"});
+  const JsonObject obj = value.object({"shadows", "ambient", "background", "specular_model", "supersampling"});
   RenderSettings render;
   render.shadows = obj.boolean_or("shadows", true);
   render.ambient = obj.colour_or("ambient", dvec3(0.0));
@@ -297,11 +297,22 @@ RenderSettings read_render(const JsonValue& value) {
   if (obj.has("specular_model"))
     render.specular_model =
         obj.at("specular_model").choice<SpecularModel>({{"phong", SpecularModel::phong}, {"blinn", SpecularModel::blinn}});
+  if (obj.has("supersampling")) render.supersampling = static_cast<int>(obj.at("supersampling").integer(1, 16));
   return render;
 }
 
+// SCENE_FORMAT.md "Anisotropic highlights": axis (object space, non-zero), shininess_u and shininess_v (> 0).
+Anisotropy read_anisotropy(const JsonValue& value) {
+  const JsonObject obj = value.object({"axis", "shininess_u", "shininess_v"});
+  Anisotropy a;
+  a.axis = obj.at("axis").direction();
+  a.shininess_u = obj.at("shininess_u").positive_number();
+  a.shininess_v = obj.at("shininess_v").positive_number();
+  return a;
+}
+
 Material read_material(const std::string& name, const JsonValue& value) {
-  const JsonObject obj = value.object({"ka", "kd", "ks", "shininess", "vertex_colors"});
+  const JsonObject obj = value.object({"ka", "kd", "ks", "shininess", "vertex_colors", "anisotropy"});
   Material m;
   m.name = name;
   m.ka = obj.colour_or("ka", dvec3(0.0));
@@ -309,6 +320,14 @@ Material read_material(const std::string& name, const JsonValue& value) {
   m.ks = obj.colour_or("ks", dvec3(0.0));
   m.shininess = obj.has("shininess") ? obj.at("shininess").positive_number() : 1.0;
   m.vertex_colors = obj.boolean_or("vertex_colors", false);
+  if (obj.has("anisotropy")) {
+    // The two exponents replace shininess, so a material giving both would be ambiguous (SCENE_FORMAT.md "Keys").
+    if (obj.has("shininess"))
+      obj.at("shininess").fail("a material with \"anisotropy\" must not give \"shininess\" (its exponents are "
+                               "anisotropy.shininess_u and anisotropy.shininess_v)");
+    m.anisotropic = true;
+    m.anisotropy = read_anisotropy(obj.at("anisotropy"));
+  }
   return m;
 }
 
