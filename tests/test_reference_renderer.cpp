@@ -224,6 +224,58 @@ TEST(ReferenceRenderer, QuadUnderPointLightMatchesClosedForm) {
   }
 }
 
+// render.supersampling k (SCENE_FORMAT.md "Camera"): each pixel is the mean of the closed-form values at the k^2
+// points (x + (i + 0.5)/k, y + (j + 0.5)/k); k = 1 keeps the pixel centre.
+TEST(ReferenceRenderer, SupersamplingIsTheBoxFilteredMeanOfSubSampleRays) {
+  const dvec3 kd(0.8, 0.6, 0.4), light(0.3, 1.5, -0.2), intensity(2.0, 1.0, 0.5), background(0.1, 0.2, 0.3);
+  for (int k : {1, 2, 3}) {
+    TestScene t;
+    t.scene.render.background = background;
+    t.scene.render.supersampling = k;
+    t.add_quad({-1, 0, -1}, {0, 0, 2}, {2, 0, 0}, t.add_material(dvec3(0.0), kd));
+    t.camera({0, 2.5, 2}, {0, 0, 0}, 60, 20, 16);
+    t.point_light(light, intensity);
+    const Image img = t.render();
+    const Camera& c = t.scene.camera;
+    const dvec3 f = glm::normalize(c.target - c.eye), r = glm::normalize(glm::cross(f, c.up)), u = glm::cross(r, f);
+    const double ty = std::tan(c.fov_y * pi / 360.0), tx = ty * c.width / c.height;
+    int checked = 0, mixed = 0;
+    for (int y = 0; y < c.height; ++y)
+      for (int x = 0; x < c.width; ++x) {
+        dvec3 want(0.0);
+        int on_quad = 0;
+        bool edge = false;
+        for (int j = 0; j < k; ++j)
+          for (int i = 0; i < k; ++i) {
+            const double px = x + (i + 0.5) / k, py = y + (j + 0.5) / k;
+            const dvec3 d = glm::normalize(f + (2.0 * px / c.width - 1.0) * tx * r + (1.0 - 2.0 * py / c.height) * ty * u);
+            const double s = -c.eye.y / d.y;
+            const dvec3 p = c.eye + s * d;
+            const double m = std::max(std::abs(p.x), std::abs(p.z));
+            if (d.y < 0.0 && m < 1.0 - 1e-9) {
+              const dvec3 to = light - p;
+              const double r2 = glm::dot(to, to);
+              want += kd * intensity * (to.y / std::sqrt(r2)) / r2;
+              ++on_quad;
+            } else if (d.y < 0.0 && m <= 1.0 + 1e-9) {
+              edge = true;  // a sub-sample on the quad's border: either side is right
+            } else {
+              want += background;
+            }
+          }
+        if (edge) continue;
+        want /= double(k * k);
+        expect_near_rel(pixel(img, x, y), want, 1e-6, "supersampled");
+        ++checked;
+        mixed += on_quad > 0 && on_quad < k * k;
+      }
+    EXPECT_GT(checked, 250) << k;
+    if (k > 1) {
+      EXPECT_GE(mixed, 8) << "some pixels must straddle the quad's border at k = " << k;
+    }
+  }
+}
+
 TEST(ReferenceRenderer, SpotLightConeAndSoftEdge) {
   for (double soft : {0.0, 10.0}) {
     TestScene t;
@@ -299,6 +351,52 @@ TEST(ReferenceRenderer, SpecularClampsNegativeCosine) {
   t.point_light({0, 1, 2}, dvec3(5.0));
   const double want = 0.5 * 5.0 * (1.0 / std::sqrt(5.0)) / 5.0;
   EXPECT_NEAR(pixel(t.render(1), 0, 0).x, want, 1e-7);
+}
+
+// ---- anisotropic highlights: values worked out by hand ----------------------------------------------------------
+
+// SCENE_FORMAT.md "Anisotropic highlights" on the one-pixel scene of SpecularHighlightByHand (N = +y,
+// H = (1,2,1)/sqrt6, c = N.H = 2/sqrt6, I/r^2 = 1, kd 0.5, ks 0.25, ambient 0.02). The axis (2, 5, 1) projects onto
+// the plane as T = (2,0,1)/sqrt5, B = N x T = (1,0,-2)/sqrt5: t = H.T = 3/sqrt30, b = H.B = -1/sqrt30,
+// b^2 / (t^2 + b^2) = 1/10. With shininess_u 10, shininess_v 50: e = 10 + 40/10 = 14, spec = (4/6)^7 = (2/3)^7;
+// swapped (50, 10): e = 50 - 40/10 = 46, spec = (2/3)^23. The same for both specular models (it replaces both).
+TEST(ReferenceRenderer, AnisotropicHighlightByHand) {
+  struct Case {
+    dvec3 axis;
+    dvec3 rotate;  // the object's transform rotation: the axis goes through M3
+    double su, sv, spec;
+    const char* what;
+  };
+  const Case cases[] = {
+      {{2, 5, 1}, {0, 0, 0}, 10, 50, std::pow(2.0 / 3.0, 7), "u 10, v 50"},
+      {{2, 5, 1}, {0, 0, 0}, 50, 10, std::pow(2.0 / 3.0, 23), "u 50, v 10"},
+      // Ry(90) takes (x, y, z) to (z, y, -x): (1, 5, -2) -> (-2, 5, -1) = -(2, -5, 1), the same T up to its sign.
+      {{1, 5, -2}, {0, 90, 0}, 10, 50, std::pow(2.0 / 3.0, 7), "axis through M3"},
+      {{-4, -10, -2}, {0, 0, 0}, 10, 50, std::pow(2.0 / 3.0, 7), "axis scaled and negated"},
+      // The axis along N: no tangent, e = (10 + 50) / 2 = 30, spec = (2/3)^15.
+      {{0, 3, 0}, {0, 0, 0}, 10, 50, std::pow(2.0 / 3.0, 15), "axis along the normal"},
+      // Equal exponents: exactly Blinn's (4/6)^2 = 4/9 with shininess 4.
+      {{2, 5, 1}, {0, 0, 0}, 4, 4, 4.0 / 9.0, "isotropic limit"},
+  };
+  for (const Case& c : cases)
+    for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn})
+      for (Shading shading : {Shading::flat, Shading::phong}) {
+        TestScene t;
+        t.scene.render.specular_model = model;
+        t.scene.render.ambient = dvec3(0.02);
+        const int m = t.add_material(dvec3(1.0), dvec3(0.5), dvec3(0.25));
+        t.scene.materials[m].anisotropic = true;
+        t.scene.materials[m].anisotropy = Anisotropy{c.axis, c.su, c.sv};
+        const int o = t.add_quad({-1, 0, -1}, {0, 0, 2}, {2, 0, 0}, m, shading);
+        t.scene.objects[o].transform.rotate = c.rotate;  // the geometry is given in world space already
+        t.camera({0, 1, 1}, {0, 0, 0}, 10, 1, 1);
+        t.point_light({1, 1, 0}, dvec3(2.0));
+        const double want = 0.5 / std::sqrt(2.0) + 0.25 * c.spec + 0.02;
+        const dvec3 got = pixel(t.render(1), 0, 0);
+        EXPECT_NEAR(got.x, want, 1e-7) << c.what << ", " << name(model) << ", " << name(shading);
+        EXPECT_EQ(got.x, got.y);
+        EXPECT_EQ(got.x, got.z);
+      }
 }
 
 // ---- back faces ------------------------------------------------------------------------------------------------
@@ -406,6 +504,73 @@ TEST(ReferenceRenderer, GouraudInterpolatesVertexLighting) {
       EXPECT_GT(count, 100);
     }
   }
+}
+
+// The anisotropic exponent of SCENE_FORMAT.md "Anisotropic highlights" at one point, from point lights (written
+// out again from the format: the reference's own code is not trusted here).
+dvec3 anisotropic_lighting(const dvec3& p, const dvec3& n, const dvec3& eye, const dvec3& kd, const dvec3& ks,
+                           const dvec3& axis, double su, double sv,
+                           const std::vector<std::pair<dvec3, dvec3>>& lights) {
+  dvec3 sum(0.0);
+  const dvec3 v = glm::normalize(eye - p);
+  const dvec3 a = glm::normalize(axis);
+  const dvec3 T = glm::normalize(a - glm::dot(a, n) * n), B = glm::cross(n, T);
+  for (const auto& [pos, intensity] : lights) {
+    const dvec3 d = pos - p;
+    const double r2 = glm::dot(d, d);
+    const dvec3 l = d / std::sqrt(r2);
+    const double k = glm::dot(n, l);
+    if (k <= 0.0) continue;
+    const dvec3 H = glm::normalize(l + v);
+    const double t = glm::dot(H, T), b = glm::dot(H, B);
+    const double e = (su * t * t + sv * b * b) / (t * t + b * b);  // the format's other spelling of e
+    sum += intensity * (kd * k + ks * std::pow(std::max(0.0, glm::dot(n, H)), e)) / r2;
+  }
+  return sum;
+}
+
+// Gouraud evaluates the anisotropic highlight at each vertex with that vertex's normal (T follows it, SCENE_FORMAT.md
+// "Anisotropic highlights"), then interpolates; phong with the interpolated normal, for both specular models.
+TEST(ReferenceRenderer, AnisotropicGouraudAndPhongFollowTheNormal) {
+  const Tri1 tri;
+  const dvec3 n[3] = {glm::normalize(dvec3(0.6, 1, 0)), glm::normalize(dvec3(-0.3, 1, 0.2)),
+                      glm::normalize(dvec3(0.1, 1, -0.9))};
+  const dvec3 kd(0.7, 0.5, 0.3), ks(0.6, 0.5, 0.4), axis(1, 0.3, 0.4);
+  const double su = 6, sv = 90;
+  const std::vector<std::pair<dvec3, dvec3>> lights = {{{0.4, 1.0, 0.3}, {1.0, 0.9, 0.8}},
+                                                       {{-1.5, 0.8, 1.0}, {2.0, 2.0, 2.0}}};
+  const dvec3 eye(0.2, 2.0, 1.5);
+  for (SpecularModel model : {SpecularModel::phong, SpecularModel::blinn})
+    for (Shading shading : {Shading::gouraud, Shading::phong}) {
+      TestScene t;
+      t.scene.render.specular_model = model;
+      const int mat = t.add_material(dvec3(0.0), kd, ks);
+      t.scene.materials[mat].anisotropic = true;
+      t.scene.materials[mat].anisotropy = Anisotropy{axis, su, sv};
+      t.add_mesh({tri.p[0], tri.p[1], tri.p[2]}, {n[0], n[1], n[2]}, {{0, 1, 2}}, mat, shading);
+      t.camera(eye, {0, 0, 0.2}, 60, 24, 24);
+      for (const auto& [p, i] : lights) t.point_light(p, i);
+      const Image img = t.render();
+      int count = 0;
+      for (int y = 0; y < 24; ++y)
+        for (int x = 0; x < 24; ++x) {
+          dvec3 q;
+          if (!hit_plane_y(t.scene.camera, x, y, 0.0, q)) continue;
+          const auto b = barycentric(tri, q);
+          if (std::min({b[0], b[1], b[2]}) < 1e-6) continue;
+          dvec3 want(0.0), n_p(0.0);
+          for (int i = 0; i < 3; ++i) {
+            if (shading == Shading::gouraud)
+              want += b[i] * anisotropic_lighting(tri.p[i], n[i], eye, kd, ks, axis, su, sv, lights);
+            n_p += b[i] * n[i];
+          }
+          if (shading == Shading::phong)
+            want = anisotropic_lighting(q, glm::normalize(n_p), eye, kd, ks, axis, su, sv, lights);
+          expect_near_rel(pixel(img, x, y), want, 1e-6, name(shading));
+          ++count;
+        }
+      EXPECT_GT(count, 100);
+    }
 }
 
 // Zero vertex normals (a degenerate fan): phong interpolates them as zero, and a zero sum falls back to Ng;

@@ -1,5 +1,6 @@
-// The double-precision CPU reference renderer: SCENE_FORMAT.md "Camera", "Shading" and the shading and shadow parts
-// of "Lights", evaluated straight from the contract's formulas over SceneGeometry and ExpandedLights. The oracle
+// The double-precision CPU reference renderer: SCENE_FORMAT.md "Camera" (supersampling included), "Shading",
+// "Anisotropic highlights" and the shading and shadow parts of "Lights", evaluated straight from the contract's
+// formulas over SceneGeometry and ExpandedLights. The oracle
 // the kernels are compared with; it uses only reference/reference_accel.h for ray casting.
 #include "reference/reference_renderer.h"
 
@@ -51,13 +52,36 @@ struct Context {
   const ref::Accel& accel;
   dvec3 eye;
   std::vector<double> fan_magnitude;  // per vertex: max over its triangles of their vertices' |p - eye|_inf
+  std::vector<dvec3> object_axis;     // per object: a = normalize(M3 axis) of an anisotropic material, else 0
 };
 
 // The material terms at one shading point.
 struct Surface {
   dvec3 kd{0.0}, ks{0.0};
   double shininess = 1.0;
+  const Material* anisotropic = nullptr;  // a material with `anisotropy`: its exponents replace shininess
+  dvec3 axis{0.0};                        // then the object's world axis a
 };
+
+// SCENE_FORMAT.md "Anisotropic highlights": spec = max(0, N.H)^e, H = normalize(l + v), T = normalize(a - (a.N)N),
+// B = N x T, t = H.T, b = H.B, e = su + (sv - su) b^2 / (t^2 + b^2); e = (su + sv)/2 where |a - (a.N)N| <= 1e-6 or
+// t^2 + b^2 = 0; spec = 0 where l + v = 0. Written out here from the format, in double.
+double anisotropic_spec(const Anisotropy& an, const dvec3& a, const dvec3& n, const dvec3& l, const dvec3& v) {
+  const double hl = glm::length(l + v);
+  if (!(hl > 0.0)) return 0.0;
+  const dvec3 h = (l + v) / hl;
+  const double su = an.shininess_u, sv = an.shininess_v;
+  double e = (su + sv) / 2.0;
+  const dvec3 tangent = a - glm::dot(a, n) * n;
+  const double tangent_length = glm::length(tangent);
+  if (tangent_length > 1e-6) {
+    const dvec3 t_axis = tangent / tangent_length;
+    const dvec3 b_axis = glm::cross(n, t_axis);
+    const double t = glm::dot(h, t_axis), b = glm::dot(h, b_axis);
+    if (t * t + b * b > 0.0) e = su + (sv - su) * b * b / (t * t + b * b);
+  }
+  return std::pow(std::max(0.0, glm::dot(n, h)), e);
+}
 
 // How a shadow ray leaves the shading point.
 struct ShadowOrigin {
@@ -121,7 +145,9 @@ dvec3 direct_lighting(const Context& ctx, const dvec3& p, const dvec3& n, const 
       intensity *= f;
     }
     double spec = 0.0;
-    if (blinn) {
+    if (m.anisotropic) {
+      spec = anisotropic_spec(m.anisotropic->anisotropy, m.axis, n, l, v);
+    } else if (blinn) {
       const double hl = glm::length(l + v);
       if (hl > 0.0) spec = std::pow(std::max(0.0, glm::dot(n, (l + v) / hl)), m.shininess);
     } else {
@@ -153,8 +179,10 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
   const bool back = glm::dot(ng, v) < 0.0;
   if (back) ng = -ng;
 
-  const ObjectInfo& obj = g.objects[g.triangle_object[hit.triangle]];
+  const std::uint32_t object = g.triangle_object[hit.triangle];
+  const ObjectInfo& obj = g.objects[object];
   const Material& mat = ctx.scene.materials[obj.material];
+  const Material* anisotropic = mat.anisotropic ? &mat : nullptr;
   dvec3 ka = mat.ka, kd = mat.kd;
   if (obj.vertex_colors) {
     kd = b[0] * g.colors[tri[0]] + b[1] * g.colors[tri[1]] + b[2] * g.colors[tri[2]];
@@ -175,7 +203,9 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
         nv = -nv;
       }
       const dvec3 vv = safe_normalize(ctx.eye - pv, nv);
-      const Surface s{obj.vertex_colors ? g.colors[vi] : mat.kd, mat.ks, mat.shininess};
+      // The tangent follows the vertex normal nv (negated on back faces) through direct_lighting's n.
+      const Surface s{obj.vertex_colors ? g.colors[vi] : mat.kd, mat.ks, mat.shininess, anisotropic,
+                      ctx.object_axis[object]};
       const ShadowOrigin so{pv, nv, false, ctx.fan_magnitude[vi]};
       sum += b[i] * direct_lighting(ctx, pv, nv, vv, s, so);
     }
@@ -188,7 +218,7 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
     // Negating the interpolated normal equals interpolating the negated vertex normals; a zero sum gives Ng.
     n = safe_normalize(back ? -sn : sn, ng);
   }
-  const Surface s{kd, mat.ks, mat.shininess};
+  const Surface s{kd, mat.ks, mat.shininess, anisotropic, ctx.object_axis[object]};
   const double m = std::max({max_abs(p0 - ctx.eye), max_abs(p1 - ctx.eye), max_abs(p2 - ctx.eye)});
   const ShadowOrigin so{p, ng, true, m};
   return direct_lighting(ctx, p, n, v, s, so) + ambient;
@@ -218,7 +248,15 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
     PHONGCL_CHECK(obj < geometry.objects.size(), "reference renderer: object index out of range");
 
   const ref::Accel accel(geometry.positions, geometry.triangles);
-  Context ctx{scene, geometry, lights, accel, cam.eye, {}};
+  PHONGCL_CHECK(geometry.objects.size() == scene.objects.size(), "reference renderer: one ObjectInfo per object");
+  Context ctx{scene, geometry, lights, accel, cam.eye, {}, {}};
+  // SCENE_FORMAT.md "Anisotropic highlights": a = normalize(M3 axis), M3 the 3x3 part of the object's transform.
+  for (std::size_t i = 0; i < geometry.objects.size(); ++i) {
+    const Material& m = scene.materials[geometry.objects[i].material];
+    dvec3 a(0.0);
+    if (m.anisotropic) a = glm::normalize(glm::dmat3(scene.objects[i].transform.matrix()) * m.anisotropy.axis);
+    ctx.object_axis.push_back(a);
+  }
   std::vector<double> own(geometry.positions.size());
   for (std::size_t i = 0; i < own.size(); ++i) own[i] = max_abs(geometry.positions[i] - cam.eye);
   ctx.fan_magnitude = own;
@@ -234,17 +272,26 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
   const double ty = std::tan(cam.fov_y * (M_PI / 180.0) / 2.0);
   const double tx = ty * static_cast<double>(cam.width) / static_cast<double>(cam.height);
 
+  // SCENE_FORMAT.md "Camera": with supersampling k, the mean of the k^2 rays through (x + (i + 0.5)/k,
+  // y + (j + 0.5)/k); k = 1 is the pixel centre.
+  const int k = scene.render.supersampling;
+  PHONGCL_CHECK(k >= 1 && k <= 16, "reference renderer: supersampling out of range");
   Image image(cam.width, cam.height);
   std::atomic<int> next_row{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto rows = [&]() {
     for (int y = next_row++; y < cam.height; y = next_row++) {
-      const double sy = 1.0 - 2.0 * (y + 0.5) / cam.height;
       for (int x = 0; x < cam.width; ++x) {
-        const double sx = 2.0 * (x + 0.5) / cam.width - 1.0;
-        const dvec3 dir = glm::normalize(f + sx * tx * r + sy * ty * u);
-        const dvec3 c = shade_ray(ctx, dir);
+        dvec3 sum(0.0);
+        for (int j = 0; j < k; ++j) {
+          const double sy = 1.0 - 2.0 * (y + (j + 0.5) / k) / cam.height;
+          for (int i = 0; i < k; ++i) {
+            const double sx = 2.0 * (x + (i + 0.5) / k) / cam.width - 1.0;
+            sum += shade_ray(ctx, glm::normalize(f + sx * tx * r + sy * ty * u));
+          }
+        }
+        const dvec3 c = sum / static_cast<double>(k * k);
         float* px = image.pixel(x, y);
         for (int k = 0; k < 3; ++k) px[k] = to_float(c[k]);
       }
