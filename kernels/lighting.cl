@@ -1,5 +1,6 @@
 /* Direct lighting of SCENE_FORMAT.md "Shading" and "Lights": for each point-like light sample, the Phong (or
-   Blinn) term kd*I*k/r^2 + ks*I*spec/r^2 with k = N.l, nothing where N.l <= 0, and a shadow ray when shadows are on.
+   Blinn) term kd*I*k/r^2 + ks*I*spec/r^2 with k = N.l, nothing where N.l <= 0, and a shadow ray when shadows are on;
+   an anisotropic material's spec is that of "Anisotropic highlights" (anisotropy.cl).
    One light sample at a time: the scalar kernel variant (PHONGCL_PACKETS=0, for kernel experiments); production
    renders use lighting_packet.cl. Used per pixel (flat, phong) and per vertex (gouraud). */
 
@@ -74,14 +75,25 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
 #endif
     float3 c = kd * k;
 #if PHONGCL_SPECULAR
-#if PHONGCL_BLINN
-    float3 H = normalize(l + V);
-    float sp = fmax(0.0f, dot(N, H));
-#else
-    float3 R = 2.0f * k * N - l;
-    float sp = fmax(0.0f, dot(V, R));
+#if PHONGCL_ANISOTROPY
+    if (p->anisotropic) {
+      /* SCENE_FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H (H = 0 where l + v = 0, so
+         spec = 0) raised to the exponent of t = H.T, b = H.B (anisotropy.cl). */
+      float3 H = normalize(l + V);
+      float sp = fmax(0.0f, dot(N, H));
+      c += ks * pow(sp, anisotropic_exponent(dot(H, p->T), dot(H, p->B), shininess, p->shininess_v));
+    } else
 #endif
-    c += ks * pow(sp, shininess);
+    {
+#if PHONGCL_BLINN
+      float3 H = normalize(l + V);
+      float sp = fmax(0.0f, dot(N, H));
+#else
+      float3 R = 2.0f * k * N - l;
+      float sp = fmax(0.0f, dot(V, R));
+#endif
+      c += ks * pow(sp, shininess);
+    }
 #endif
     acc += I * c;
   }

@@ -21,6 +21,19 @@ inline float16 spot_factor16(float16 m, float16 w) {
   return select(smooth, step, w <= 0.0f);
 }
 
+/* Blinn's max(0, N.H) of 16 lanes with H = h / |h|, h = l + v (returned in hx, hy, hz), and 0 where l + v = 0
+   (SCENE_FORMAT.md "Shading"). The Blinn model and anisotropic materials share it, so that an anisotropic material
+   with shininess_u = shininess_v gives Blinn's bits. */
+inline float16 blinn_cosine16(float3 N, float3 V, float16 lx, float16 ly, float16 lz, float16* hx, float16* hy,
+                              float16* hz) {
+  *hx = lx + V.x;
+  *hy = ly + V.y;
+  *hz = lz + V.z;
+  float16 hl = sqrt(*hx * *hx + *hy * *hy + *hz * *hz);
+  float16 sp = fmax(0.0f, (N.x * *hx + N.y * *hy + N.z * *hz) / hl);
+  return select(sp, (float16)(0.0f), hl == 0.0f);
+}
+
 /* The same as direct_lighting() (lighting.cl), lights as PCL_LF_* chunks, shadow rays through the packet BVH. */
 inline float3 direct_lighting_packet(const SceneRefs* s, const ShadingPoint* p, uint* shadow_rays) {
   const float3 P = p->P, N = p->N, Ng = p->Ng, V = p->V, origin_front = p->origin_front,
@@ -105,16 +118,28 @@ inline float3 direct_lighting_packet(const SceneRefs* s, const ShadingPoint* p, 
     float16 spec = (float16)(0.0f);
 #if PHONGCL_SPECULAR
     if (has_specular) {
-#if PHONGCL_BLINN
-    float16 hx = lx + V.x, hy = ly + V.y, hz = lz + V.z;
-    float16 hl = sqrt(hx * hx + hy * hy + hz * hz);
-    float16 sp = fmax(0.0f, (N.x * hx + N.y * hy + N.z * hz) / hl);
-    sp = select(sp, (float16)(0.0f), hl == 0.0f);
-#else
-    float16 rx = 2.0f * k * N.x - lx, ry = 2.0f * k * N.y - ly, rz = 2.0f * k * N.z - lz;
-    float16 sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
+#if PHONGCL_ANISOTROPY
+      if (p->anisotropic) {
+        /* SCENE_FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H raised to the exponent
+           of t = H.T, b = H.B (anisotropy.cl), here from the unnormalised h = l + v (the exponent's ratio does
+           not depend on the length). */
+        float16 hx, hy, hz;
+        float16 sp = blinn_cosine16(N, V, lx, ly, lz, &hx, &hy, &hz);
+        const float3 T = p->T, B = p->B;
+        float16 t = T.x * hx + T.y * hy + T.z * hz, b = B.x * hx + B.y * hy + B.z * hz;
+        spec = pow(sp, anisotropic_exponent16(t, b, shininess, p->shininess_v)) * scale;
+      } else
 #endif
-    spec = pow(sp, (float16)(shininess)) * scale;
+      {
+#if PHONGCL_BLINN
+        float16 hx, hy, hz;
+        float16 sp = blinn_cosine16(N, V, lx, ly, lz, &hx, &hy, &hz);
+#else
+        float16 rx = 2.0f * k * N.x - lx, ry = 2.0f * k * N.y - ly, rz = 2.0f * k * N.z - lz;
+        float16 sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
+#endif
+        spec = pow(sp, (float16)(shininess)) * scale;
+      }
     }
 #endif
     float16 zero = (float16)(0.0f);

@@ -1,6 +1,8 @@
 /* The entry points of the wavefront (DESIGN.md): primary_hits (camera rays, closest hit, hit buffer),
    gouraud_vertices (per-vertex lighting of gouraud objects), shade (per-pixel lighting and the final colour), plus
-   the probes the device tests use (layout_probe, trace_rays). SCENE_FORMAT.md "Camera", "Shading", "Lights". */
+   the probes the device tests use (layout_probe, trace_rays). SCENE_FORMAT.md "Camera" (supersampling: the host
+   launches primary_hits and shade once per sub-sample, PHONGCL_SUPERSAMPLING), "Shading", "Anisotropic
+   highlights" (anisotropy.cl, PHONGCL_ANISOTROPY), "Lights". */
 /* No contraction of a*b - c*d into fma anywhere: the watertight triangle tests rely on the edge function of a shared
    edge being computed bit-identically (exactly negated) from both triangles, and fma(a, b, -c*d) is not
    antisymmetric. Measured: with contraction, 286 of 194,149 rays aimed at edges of a planar grid slipped through. */
@@ -11,6 +13,9 @@
 #include "traverse.cl"
 #include "offset.cl"
 #include "traverse_packet.cl"
+#if PHONGCL_ANISOTROPY
+#include "anisotropy.cl"
+#endif
 #include "shading_point.cl"
 #include "lighting.cl"
 #include "lighting_packet.cl"
@@ -28,9 +33,19 @@ inline float3 light_point(const SceneRefs* s, ShadingPoint p, uint* shadow_rays)
 #endif
 }
 
+/* The camera ray of pixel (x, y) (SCENE_FORMAT.md "Camera"). */
 inline float3 camera_direction(PclCamera cam, uint x, uint y) {
+#if PHONGCL_SUPERSAMPLING
+  /* Sub-sample (i, j) = (sub % k, sub / k) of the launch passes through (x + (i + 0.5)/k, y + (j + 0.5)/k), which is
+     the centre of pixel (k x + i, k y + j) of the image k times as large: the pixel formula at k W x k H, exact up to
+     the one rounding of its division. */
+  uint k = cam.samples;
+  float sx = 2.0f * ((float)(k * x + cam.sub % k) + 0.5f) / (float)(k * cam.width) - 1.0f;
+  float sy = 1.0f - 2.0f * ((float)(k * y + cam.sub / k) + 0.5f) / (float)(k * cam.height);
+#else
   float sx = 2.0f * ((float)x + 0.5f) / (float)cam.width - 1.0f;
   float sy = 1.0f - 2.0f * ((float)y + 0.5f) / (float)cam.height;
+#endif
   float3 d = vload3(0, cam.forward) + sx * vload3(0, cam.right) + sy * vload3(0, cam.up);
   return normalize(d);
 }
@@ -88,8 +103,8 @@ __kernel void primary_hits(PclCamera cam, uint row0, __global const PclBvhNode* 
 __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, uint vertex_count,
                                __global const float4* vpos, __global const float4* vnormals,
                                __global const float4* vcolors, __global const uint* vertex_object,
-                               __global const PclObject* objects, __global const PclBvhNode* nodes,
-                               __global const PacketNode* packet_nodes, __global const float4* tri_verts,
+                               __global const PclObject* objects, __global const PclAnisotropy* anisotropy,
+                               __global const PclBvhNode* nodes, __global const PacketNode* packet_nodes, __global const float4* tri_verts,
                                __global const PclLight* lights, uint light_count,
                                __global const float* light_soa, uint light_chunks, __global float4* out,
                                __global uint* shadow_counts) {
@@ -100,12 +115,12 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   float4 P4 = vpos[v];
   float3 P = P4.xyz; /* w: the offset magnitude of the vertex's fan (offset.cl) */
   float3 n = vnormals[v].xyz;
-  __global const PclObject* ob = &objects[vertex_object[i]];
+  uint object = vertex_object[i];
+  __global const PclObject* ob = &objects[object];
   float3 kd = vload3(0, ob->kd);
 #if PHONGCL_VERTEX_COLORS
   if (ob->vertex_colors) kd = vcolors[v].xyz;
 #endif
-  float3 ks = vload3(0, ob->ks);
   float3 V = normalize(eye4.xyz - P);
   uint rays = 0;
   if (!(dot(n, n) > 0.0f)) {
@@ -114,18 +129,29 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
   } else {
     float3 of = offset_ray_origin(P, n, P4.w), ob_ = offset_ray_origin(P, -n, P4.w);
     /* Vertex rays start at the vertex, offset along the (possibly negated) vertex normal. */
-    float3 front = light_point(&s, shading_point(P, n, n, V, of, of, kd, ks, ob->shininess), &rays);
-    float3 back = light_point(&s, shading_point(P, -n, -n, V, ob_, ob_, kd, ks, ob->shininess), &rays);
+    float3 front = light_point(&s, shading_point(P, n, n, V, of, of, kd, ob, anisotropy, object), &rays);
+    float3 back = light_point(&s, shading_point(P, -n, -n, V, ob_, ob_, kd, ob, anisotropy, object), &rays);
     out[2 * i] = (float4)(front, 0.0f);
     out[2 * i + 1] = (float4)(back, 0.0f);
   }
   shadow_counts[i] = rays;
 }
 
+/* The shade kernel's output of one pixel. With supersampling, launch `cam.sub` of the band adds its sub-sample to
+   the sum of the launches before it (the box filter of SCENE_FORMAT.md "Camera"): the k^2 sub-samples are added in
+   launch order, sub = j k + i, the same for every run and local size; the host divides the sum by k^2. */
+inline void store_pixel(PclCamera cam, __global float4* image, uint pixel, float3 c) {
+#if PHONGCL_SUPERSAMPLING
+  if (cam.sub != 0u) c += image[pixel].xyz;
+#endif
+  image[pixel] = (float4)(c, 0.0f);
+}
+
 /* Final colour of each pixel in the band of rows from row0 (buffers indexed within the band): background on a miss,
    else ka*ambient plus the direct lighting (per pixel, or interpolated from the gouraud vertex results). */
 __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __global const PclTriangle* tris,
-                    __global const PclObject* objects, __global const float4* vpos, __global const float4* vnormals,
+                    __global const PclObject* objects, __global const PclAnisotropy* anisotropy,
+                    __global const float4* vpos, __global const float4* vnormals,
                     __global const float4* vcolors, __global const PclBvhNode* nodes,
                     __global const PacketNode* packet_nodes, __global const float4* tri_verts,
                     __global const PclLight* lights, uint light_count, __global const float* light_soa,
@@ -137,7 +163,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
   __global const PclHit* h = &hits[pixel];
   uint rays = 0;
   if (h->position[3] == 0.0f) {
-    image[pixel] = background;
+    store_pixel(cam, image, pixel, background.xyz);
     shadow_counts[pixel] = 0;
     return;
   }
@@ -149,11 +175,11 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
   float4 b4 = vload4(0, h->bary);
   float3 b = b4.xyz;
   int back = b4.w != 0.0f;
-  __global const PclObject* ob = &objects[h->object];
+  uint object = h->object;
+  __global const PclObject* ob = &objects[object];
   PclTriangle t = tris[h->triangle];
   float3 ka = vload3(0, ob->ka);
   float3 kd = vload3(0, ob->kd);
-  float3 ks = vload3(0, ob->ks);
 #if PHONGCL_VERTEX_COLORS
   if (ob->vertex_colors) {
     kd = b.x * vcolors[t.v[0]].xyz + b.y * vcolors[t.v[1]].xyz + b.z * vcolors[t.v[2]].xyz;
@@ -179,7 +205,8 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
         if (ob->vertex_colors) kdv = vcolors[v].xyz;
 #endif
         float3 o = offset_ray_origin(Pv, Ng, Pv4.w);
-        Lk = light_point(&s, shading_point(Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ks, ob->shininess), &rays);
+        Lk = light_point(&s, shading_point(Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ob, anisotropy, object),
+                         &rays);
       }
       c += bw[k] * Lk;
     }
@@ -188,11 +215,11 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
   {
     float3 V = normalize(eye - P);
     float3 of = offset_ray_origin(P, Ng, Ng4.w), obk = offset_ray_origin(P, -Ng, Ng4.w);
-    c = light_point(&s, shading_point(P, N, Ng, V, of, obk, kd, ks, ob->shininess), &rays);
+    c = light_point(&s, shading_point(P, N, Ng, V, of, obk, kd, ob, anisotropy, object), &rays);
   }
   c += ka * ambient.xyz;
   /* No pixel is ever NaN or infinite: a non-finite value (overflowing input) is flagged by the host count. */
-  image[pixel] = (float4)(c, 0.0f);
+  store_pixel(cam, image, pixel, c);
   shadow_counts[pixel] = rays;
 }
 
@@ -219,6 +246,11 @@ __kernel void layout_probe(__global uint* out) {
   out[17] = __builtin_offsetof(PclBvh4Node, bmax_x);
   out[18] = __builtin_offsetof(PclBvh4Node, child);
   out[19] = __builtin_offsetof(PclBvh4Node, count);
+  out[20] = sizeof(PclAnisotropy);
+  out[21] = __builtin_offsetof(PclAnisotropy, shininess_v);
+  out[22] = __builtin_offsetof(PclObject, anisotropic);
+  out[23] = __builtin_offsetof(PclCamera, samples);
+  out[24] = __builtin_offsetof(PclCamera, sub);
 }
 
 /* Device test hook: closest and any hit for a batch of rays (origin xyz + tmax in w, direction xyz). */

@@ -73,7 +73,8 @@ TEST_P(Conformance, MatchesIndependentImplementation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedReference, Conformance,
-                         ::testing::Values("example", "conformance", "conformance-blinn"), [](const auto& info) {
+                         ::testing::Values("example", "conformance", "conformance-blinn", "anisotropic",
+                                           "supersampled"), [](const auto& info) {
                            std::string n = info.param;
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;

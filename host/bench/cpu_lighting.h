@@ -24,11 +24,48 @@ struct ShadowPacket {
 };
 
 // What the shade kernel knows at a point: P, the unit shading normal N and unit geometric normal Ng (facing the
-// viewer), the unit view vector V, the shadow origins on each side of the surface, and the material.
+// viewer), the unit view vector V, the shadow origins on each side of the surface, and the material; for an
+// anisotropic one (kernels/shading_point.cl) the tangent frame T, B of N and shininess_v (shininess is then u's).
 struct ShadingPoint {
   glm::vec3 P, N, Ng, V, origin_front, origin_back, kd, ks;
   float shininess = 1.0f;
+  bool anisotropic = false;
+  glm::vec3 T{0.0f}, B{0.0f};
+  float shininess_v = 1.0f;
 };
+
+// kernels/anisotropy.cl anisotropic_frame and anisotropic_exponent, in the same float operations.
+inline void anisotropic_frame(glm::vec3 a, glm::vec3 N, glm::vec3& T, glm::vec3& B) {
+  const float an = a.x * N.x + a.y * N.y + a.z * N.z;
+  const glm::vec3 t(a.x - an * N.x, a.y - an * N.y, a.z - an * N.z);
+  const float len = std::sqrt(t.x * t.x + t.y * t.y + t.z * t.z);
+  if (len > 1e-6f) {
+    T = t / len;
+    B = glm::cross(N, T);
+  } else {
+    T = B = glm::vec3(0.0f);
+  }
+}
+inline float anisotropic_exponent(float t, float b, float su, float sv) {
+  const float q = t * t + b * b;
+  return su + (sv - su) * (q > 0.0f ? b * b / q : 0.5f);
+}
+
+// kernels/shading_point.cl: the material of object `object` at p (p.N set): ks, shininess and, in scenes with
+// anisotropy, the tangent frame of N.
+inline void set_material(ShadingPoint& p, const PackedScene& s, std::uint32_t object) {
+  const PclObject& ob = s.objects[object];
+  p.ks = {ob.ks[0], ob.ks[1], ob.ks[2]};
+  p.shininess = ob.shininess;
+  p.anisotropic = s.features.anisotropy && ob.anisotropic != 0;
+  p.T = p.B = glm::vec3(0.0f);
+  p.shininess_v = p.shininess;
+  if (p.anisotropic) {
+    const PclAnisotropy& an = s.anisotropy[object];
+    p.shininess_v = an.shininess_v;
+    anisotropic_frame({an.axis[0], an.axis[1], an.axis[2]}, p.N, p.T, p.B);
+  }
+}
 
 // kernels/offset.cl, bit for bit: p moved along n by 2^-18 m, m the offset magnitude of the vertices it came from.
 inline glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float m) {
@@ -104,8 +141,14 @@ glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occlu
       const float diffuse = k[i] * scale[i];
       float spec = 0.0f;
       if (has_specular) {
-        float sp;
-        if (f.blinn) {
+        float sp, e = p.shininess;
+        if (p.anisotropic) {  // lighting_packet.cl: Blinn's N.H, the exponent from the unnormalised h = l + v
+          const float hx = lx[i] + p.V.x, hy = ly[i] + p.V.y, hz = lz[i] + p.V.z;
+          const float hl = std::sqrt(hx * hx + hy * hy + hz * hz);
+          sp = hl == 0.0f ? 0.0f : std::max(0.0f, (p.N.x * hx + p.N.y * hy + p.N.z * hz) / hl);
+          e = anisotropic_exponent(p.T.x * hx + p.T.y * hy + p.T.z * hz, p.B.x * hx + p.B.y * hy + p.B.z * hz,
+                                   p.shininess, p.shininess_v);
+        } else if (f.blinn) {
           const float hx = lx[i] + p.V.x, hy = ly[i] + p.V.y, hz = lz[i] + p.V.z;
           const float hl = std::sqrt(hx * hx + hy * hy + hz * hz);
           sp = hl == 0.0f ? 0.0f : std::max(0.0f, (p.N.x * hx + p.N.y * hy + p.N.z * hz) / hl);
@@ -114,7 +157,7 @@ glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occlu
                       rz = 2.0f * k[i] * p.N.z - lz[i];
           sp = std::max(0.0f, p.V.x * rx + p.V.y * ry + p.V.z * rz);
         }
-        spec = std::pow(sp, p.shininess) * scale[i];
+        spec = std::pow(sp, e) * scale[i];
       }
       acc_r[i] += lf(PCL_LF_IR, i) * (p.kd.x * diffuse + p.ks.x * spec);
       acc_g[i] += lf(PCL_LF_IG, i) * (p.kd.y * diffuse + p.ks.y * spec);
@@ -148,7 +191,8 @@ template <class Occluded>
 std::array<glm::vec4, 2> cpu_gouraud_vertex(const PackedScene& s, std::size_t i, Occluded&& occluded,
                                             std::uint64_t* shadow_rays) {
   const std::uint32_t v = s.gouraud_vertices[i];
-  const PclObject& ob = s.objects[s.gouraud_vertex_object[i]];
+  const std::uint32_t object = s.gouraud_vertex_object[i];
+  const PclObject& ob = s.objects[object];
   const glm::vec3 P(s.positions[v]), n(s.normals[v]);
   const float m = s.positions[v].w;
   if (!(glm::dot(n, n) > 0.0f)) return {glm::vec4(0, 0, 0, -1), glm::vec4(0, 0, 0, -1)};
@@ -156,12 +200,12 @@ std::array<glm::vec4, 2> cpu_gouraud_vertex(const PackedScene& s, std::size_t i,
   p.P = P;
   p.V = unit(load3(s.camera.eye) - P);
   p.kd = (s.features.vertex_colors && ob.vertex_colors) ? glm::vec3(s.colors[v]) : load3(ob.kd);
-  p.ks = load3(ob.ks);
-  p.shininess = ob.shininess;
   p.N = p.Ng = n;
+  set_material(p, s, object);
   p.origin_front = p.origin_back = offset_ray_origin(P, n, m);
   const glm::vec3 front = cpu_direct_lighting(s, p, occluded, shadow_rays);
   p.N = p.Ng = -n;
+  set_material(p, s, object);
   p.origin_front = p.origin_back = offset_ray_origin(P, -n, m);
   const glm::vec3 back = cpu_direct_lighting(s, p, occluded, shadow_rays);
   return {glm::vec4(front, 0.0f), glm::vec4(back, 0.0f)};
@@ -183,8 +227,7 @@ glm::vec3 cpu_shade(const PackedScene& s, const PclHit& h, const std::vector<glm
   p.Ng = load3(h.geometric);
   glm::vec3 ka = load3(ob.ka);
   p.kd = load3(ob.kd);
-  p.ks = load3(ob.ks);
-  p.shininess = ob.shininess;
+  set_material(p, s, h.object);
   const bool colours = s.features.vertex_colors && ob.vertex_colors;
   if (colours) {
     p.kd = b.x * glm::vec3(s.colors[t.v[0]]) + b.y * glm::vec3(s.colors[t.v[1]]) + b.z * glm::vec3(s.colors[t.v[2]]);
@@ -200,6 +243,7 @@ glm::vec3 cpu_shade(const PackedScene& s, const PclHit& h, const std::vector<glm
         ShadingPoint pv = p;
         pv.P = glm::vec3(s.positions[v]);
         pv.N = p.Ng;
+        set_material(pv, s, h.object);
         pv.V = unit(eye - pv.P);
         if (colours) pv.kd = glm::vec3(s.colors[v]);
         pv.origin_front = pv.origin_back = offset_ray_origin(pv.P, p.Ng, s.positions[v].w);

@@ -136,10 +136,12 @@ std::uint32_t occluded16(RTCScene scene, const ShadowPacket& pk) {
   return blocked_mask16(r, pk.mask);
 }
 
-// The shade kernel's camera ray for pixel (x, y) (kernels/phongcl.cl camera_direction).
-glm::vec3 camera_direction(const PclCamera& c, std::uint32_t x, std::uint32_t y) {
-  const float sx = 2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(c.width) - 1.0f;
-  const float sy = 1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(c.height);
+// The shade kernel's camera ray for sub-sample `sub` (j k + i; 0 without supersampling) of pixel (x, y)
+// (kernels/phongcl.cl camera_direction: the pixel (k x + i, k y + j) of the image k times as large).
+glm::vec3 camera_direction(const PclCamera& c, std::uint32_t x, std::uint32_t y, std::uint32_t sub) {
+  const std::uint32_t k = c.samples;
+  const float sx = 2.0f * (static_cast<float>(k * x + sub % k) + 0.5f) / static_cast<float>(k * c.width) - 1.0f;
+  const float sy = 1.0f - 2.0f * (static_cast<float>(k * y + sub / k) + 0.5f) / static_cast<float>(k * c.height);
   return unit(load3(c.forward) + sx * load3(c.right) + sy * load3(c.up));
 }
 
@@ -205,6 +207,7 @@ EmbreeRender embree_render(const PackedScene& s, int threads) {
   });
 
   const std::uint32_t W = s.camera.width, H = s.camera.height, tile = 8;
+  const std::uint32_t subsamples = s.features.supersampling ? s.camera.samples * s.camera.samples : 1;
   const std::uint32_t tiles_x = (W + tile - 1) / tile, tiles_y = (H + tile - 1) / tile;
   out.image = Image(static_cast<int>(W), static_cast<int>(H));
   parallel_blocks(static_cast<std::size_t>(tiles_x) * tiles_y, 1, threads, [&](int t, std::size_t b, std::size_t) {
@@ -212,28 +215,33 @@ EmbreeRender embree_render(const PackedScene& s, int threads) {
                         ty = static_cast<std::uint32_t>(b / tiles_x) * tile;
     for (std::uint32_t y = ty; y < std::min(H, ty + tile); ++y)
       for (std::uint32_t x = tx; x < std::min(W, tx + tile); ++x) {
-        RTCRayHit rh{};
-        const glm::vec3 d = camera_direction(s.camera, x, y);
-        rh.ray.org_x = s.camera.eye[0];
-        rh.ray.org_y = s.camera.eye[1];
-        rh.ray.org_z = s.camera.eye[2];
-        rh.ray.dir_x = d.x;
-        rh.ray.dir_y = d.y;
-        rh.ray.dir_z = d.z;
-        rh.ray.tnear = 0.0f;
-        rh.ray.tfar = INFINITY;
-        rh.ray.mask = ~0u;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        rtcIntersect1(scene, &ctx, &rh);
-        glm::vec3 c = cpu_shade(s, hit_record(s, rh), gouraud, occluded, &rays[t]);
+        // Supersampling as the kernels do it: the sub-samples summed in order j k + i, then divided by k^2.
+        glm::vec3 sum(0.0f);
+        for (std::uint32_t sub = 0; sub < subsamples; ++sub) {
+          RTCRayHit rh{};
+          const glm::vec3 d = camera_direction(s.camera, x, y, sub);
+          rh.ray.org_x = s.camera.eye[0];
+          rh.ray.org_y = s.camera.eye[1];
+          rh.ray.org_z = s.camera.eye[2];
+          rh.ray.dir_x = d.x;
+          rh.ray.dir_y = d.y;
+          rh.ray.dir_z = d.z;
+          rh.ray.tnear = 0.0f;
+          rh.ray.tfar = INFINITY;
+          rh.ray.mask = ~0u;
+          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          RTCIntersectContext ctx;
+          rtcInitIntersectContext(&ctx);
+          rtcIntersect1(scene, &ctx, &rh);
+          sum += cpu_shade(s, hit_record(s, rh), gouraud, occluded, &rays[t]);
+        }
+        const glm::vec3 c = subsamples > 1 ? sum / static_cast<float>(subsamples) : sum;
         for (int k = 0; k < 3; ++k)
           out.image.pixel(static_cast<int>(x), static_cast<int>(y))[k] = std::isfinite(c[k]) ? c[k] : 0.0f;
       }
   });
   out.seconds = seconds_since(t0);
-  out.primary_rays = static_cast<std::uint64_t>(W) * H;
+  out.primary_rays = static_cast<std::uint64_t>(W) * H * subsamples;
   for (auto r : rays) out.shadow_rays += r;
   return out;
 }

@@ -108,6 +108,10 @@ BenchReport run_kernel_bench(ClRenderer& renderer, const PreparedScene& scene,
   if (peers.embree_rays) {
     if (variants[0].embree_render || !variants[0].packets || !variants[0].shadows)
       throw UsageError("--peer embree: the first variant must be a packet variant with shadows (packets...)");
+    // The ray peer lists the shadow rays of one primary hit per pixel (ClRenderer::primary_hits).
+    if (scene.packed.features.supersampling)
+      throw UsageError("--peer embree: the scene uses render.supersampling; the shadow-ray peer compares the rays "
+                       "of one sample per pixel (use a copy of the scene without supersampling)");
     packed.features.packets = true;
     packed.features.bvh4 = variants[0].bvh4;
     packed.features.shadows = scene.packed.features.shadows;

@@ -187,8 +187,8 @@ cl::Kernel bind(const cl::Program& program, const char* name, const Args&... arg
 
 // The scene's device buffers: only what the kernel variant reads gets data (the rest a one-element placeholder).
 struct DeviceScene {
-  cl::Buffer nodes, packet_nodes, tri_verts, tris, objects, positions, normals, colors, lights, light_soa, gouraud_slot,
-      gouraud_light;
+  cl::Buffer nodes, packet_nodes, tri_verts, tris, objects, anisotropy, positions, normals, colors, lights, light_soa,
+      gouraud_slot, gouraud_light;
   cl_uint light_count = 0, light_chunks = 0;
   cl_float4 ambient{}, background{};
 
@@ -198,6 +198,7 @@ struct DeviceScene {
         tri_verts(make_buffer(ctx, s.tri_verts)),
         tris(make_buffer(ctx, s.triangles)),
         objects(make_buffer(ctx, s.objects)),
+        anisotropy(make_buffer(ctx, s.anisotropy)),
         positions(make_buffer(ctx, s.positions)),
         normals(make_buffer(ctx, s.normals)),
         colors(make_buffer(ctx, s.colors)),
@@ -221,7 +222,9 @@ struct BandBuffers {
     rows = round_up(std::max<std::size_t>(1, opt.band_rows), opt.local_y);
     pixels = s.camera.width * std::min(rows, round_up(s.camera.height, opt.local_y));
     hits = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(PclHit) * pixels);
-    image = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_float4) * pixels);
+    // With supersampling the shade kernel adds each sub-sample to the band's sum there, so it reads it too.
+    image = cl::Buffer(ctx, s.features.supersampling ? CL_MEM_READ_WRITE : CL_MEM_WRITE_ONLY,
+                       sizeof(cl_float4) * pixels);
     rays = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * pixels);
   }
 };
@@ -236,7 +239,7 @@ std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const c
   cl::Buffer rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * ng);
   const cl_float4 eye4 = {{s.camera.eye[0], s.camera.eye[1], s.camera.eye[2], 0.0f}};
   cl::Kernel k = bind(prog, "gouraud_vertices", eye4, list, static_cast<cl_uint>(ng), d.positions, d.normals,
-                      d.colors, object, d.objects, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count,
+                      d.colors, object, d.objects, d.anisotropy, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count,
                       d.light_soa, d.light_chunks, d.gouraud_light, rays);
   const std::size_t local = 64;
   q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(ng, local)), cl::NDRange(local));
@@ -257,19 +260,22 @@ cl::Event launch_band(cl::CommandQueue& q, cl::Kernel& k, const PackedScene& s, 
   return e;
 }
 
-// Stage: primary hits of rows [row0, row0 + rows) into the band's hit buffer.
-cl::Event primary_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const DeviceScene& d,
-                        const BandBuffers& band, std::size_t row0, std::size_t rows, const LaunchOptions& opt) {
-  cl::Kernel k = bind(prog, "primary_hits", s.camera, static_cast<cl_uint>(row0), d.nodes, d.tri_verts, d.tris,
+// Stage: primary hits of rows [row0, row0 + rows) into the band's hit buffer, for the sub-sample cam.sub.
+cl::Event primary_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const PclCamera& cam,
+                        const DeviceScene& d, const BandBuffers& band, std::size_t row0, std::size_t rows,
+                        const LaunchOptions& opt) {
+  cl::Kernel k = bind(prog, "primary_hits", cam, static_cast<cl_uint>(row0), d.nodes, d.tri_verts, d.tris,
                       d.objects, d.normals, band.hits);
   return launch_band(q, k, s, rows, opt);
 }
 
-// Stage: shading of the band's hits into its colour and ray-count buffers.
-cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const DeviceScene& d,
-                      const BandBuffers& band, std::size_t row0, std::size_t rows, const LaunchOptions& opt) {
-  cl::Kernel k = bind(prog, "shade", s.camera, static_cast<cl_uint>(row0), band.hits, d.tris, d.objects, d.positions,
-                      d.normals, d.colors, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
+// Stage: shading of the band's hits into its colour and ray-count buffers (with supersampling, sub-sample cam.sub
+// is added to the colour sum of the sub-samples before it).
+cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const PackedScene& s, const PclCamera& cam,
+                      const DeviceScene& d, const BandBuffers& band, std::size_t row0, std::size_t rows,
+                      const LaunchOptions& opt) {
+  cl::Kernel k = bind(prog, "shade", cam, static_cast<cl_uint>(row0), band.hits, d.tris, d.objects, d.anisotropy,
+                      d.positions, d.normals, d.colors, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
                       d.light_chunks, d.gouraud_slot, d.gouraud_light, d.ambient, d.background, band.image,
                       band.rays);
   return launch_band(q, k, s, rows, opt);
@@ -295,20 +301,34 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     std::vector<cl_uint> rays(band.pixels);
     const bool tty = opt.progress && isatty(STDERR_FILENO);
     bool progress_shown = false;
+    // Supersampling (SCENE_FORMAT.md "Camera"): each band runs the primary and shade stages once per sub-sample,
+    // sub = j k + i in order, the shade kernel adding each to the band's colour sum on the device; the host divides
+    // the sum by k^2 once. Memory stays one band's, whatever k; the order of the sum is fixed, so the bits do not
+    // depend on the run or the local size. The gouraud vertex results above serve every sub-sample.
+    const std::uint32_t k = std::max<std::uint32_t>(1, s.camera.samples);
+    const std::uint32_t subsamples = s.features.supersampling ? k * k : 1;
+    const float sample_count = static_cast<float>(subsamples);
     for (std::size_t row0 = 0; row0 < H; row0 += band.rows) {
       throw_if_interrupted();
       const std::size_t rows = std::min(band.rows, H - row0);
-      cl::Event ep = primary_stage(q, prog, s, d, band, row0, rows, opt);
-      cl::Event es = shade_stage(q, prog, s, d, band, row0, rows, opt);
       const std::size_t n = W * rows;
+      for (std::uint32_t sub = 0; sub < subsamples; ++sub) {
+        if (sub > 0) throw_if_interrupted();
+        PclCamera cam = s.camera;
+        cam.sub = sub;
+        cl::Event ep = primary_stage(q, prog, s, cam, d, band, row0, rows, opt);
+        cl::Event es = shade_stage(q, prog, s, cam, d, band, row0, rows, opt);
+        // The ray counts of each sub-sample are read and summed here (no per-pixel sum that could overflow).
+        q.enqueueReadBuffer(band.rays, CL_TRUE, 0, sizeof(cl_uint) * n, rays.data());
+        for (std::size_t i = 0; i < n; ++i) shadow_rays += rays[i];
+        stats.stage_seconds_primary.push_back(event_seconds(ep));
+        stats.stage_seconds_shade.push_back(event_seconds(es));
+      }
       q.enqueueReadBuffer(band.image, CL_TRUE, 0, sizeof(cl_float4) * n, pixels.data());
-      q.enqueueReadBuffer(band.rays, CL_TRUE, 0, sizeof(cl_uint) * n, rays.data());
-      stats.stage_seconds_primary.push_back(event_seconds(ep));
-      stats.stage_seconds_shade.push_back(event_seconds(es));
       for (std::size_t i = 0; i < n; ++i) {
-        shadow_rays += rays[i];
         for (int c = 0; c < 3; ++c) {
           float v = pixels[i].s[c];
+          if (subsamples > 1) v /= sample_count;  // the box filter's mean
           // No pixel is ever NaN or infinite: count and zero them (a kernel bug or overflowing input).
           if (!std::isfinite(v)) {
             ++nonfinite;
@@ -327,7 +347,7 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     throw_if_interrupted();
     stats.seconds.render = seconds_since(t_render);
     stats.shadow_rays = shadow_rays;
-    stats.primary_rays = npix;
+    stats.primary_rays = static_cast<std::uint64_t>(npix) * subsamples;
     stats.nonfinite_pixels = nonfinite;
     return out;
   });
@@ -343,7 +363,7 @@ std::vector<PclHit> ClRenderer::primary_hits(const PackedScene& s, const LaunchO
     std::vector<PclHit> hits(W * H);
     for (std::size_t row0 = 0; row0 < H; row0 += band.rows) {
       const std::size_t rows = std::min(band.rows, H - row0);
-      primary_stage(q, *impl_->current, s, d, band, row0, rows, opt);
+      primary_stage(q, *impl_->current, s, s.camera, d, band, row0, rows, opt);
       q.enqueueReadBuffer(band.hits, CL_TRUE, 0, sizeof(PclHit) * W * rows, &hits[row0 * W]);
     }
     return hits;
@@ -382,7 +402,7 @@ PacketTrace ClRenderer::occluded_packets(const PackedScene& s, const std::vector
 std::vector<unsigned> ClRenderer::layout_probe() {
   return cl_guard([&] {
     prepare(KernelFeatures{});
-    constexpr std::size_t fields = 20;  // kernels/phongcl.cl layout_probe, render/layout_check.cpp
+    constexpr std::size_t fields = 25;  // kernels/phongcl.cl layout_probe, render/layout_check.cpp
     cl::Buffer out(impl_->context, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * fields);
     cl::Kernel k(*impl_->current, "layout_probe");
     k.setArg(0, out);

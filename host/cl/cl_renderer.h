@@ -1,5 +1,6 @@
 // The OpenCL side of phongcl: device choice, program build (specialised by -D, cached per option set), buffers and
-// the wavefront launches (primary_hits, gouraud_vertices, shade). No OpenCL type leaves this module.
+// the wavefront launches (primary_hits, gouraud_vertices, shade; per sub-sample with supersampling). No OpenCL type
+// leaves this module.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -59,7 +60,8 @@ class ClRenderer {
   double prepare(const KernelFeatures& features);
   Image render(const PackedScene& scene, const LaunchOptions& options, RenderStats& stats);
 
-  // The primary-hit stage alone, for every pixel (the CPU peers of `bench` shade from the kernel's own hits).
+  // The primary-hit stage alone, for every pixel (the CPU peers of `bench` shade from the kernel's own hits); with
+  // supersampling, the hits of the first sub-sample only.
   std::vector<PclHit> primary_hits(const PackedScene& scene, const LaunchOptions& options);
   // Shadow packets traced with the shipping packet any-hit kernel (or its loop over every triangle): origins[p] is
   // xyz and, in w, the bits of the live-lane mask; lanes[16 p + i] is (d, tmax) of lane i (bench/cpu_lighting.h).

@@ -10,7 +10,8 @@ std::vector<std::string> KernelFeatures::defines() const {
           d("PHONGCL_HAS_DIRECTIONAL", has_directional), d("PHONGCL_HAS_EMITTER", has_emitter),
           d("PHONGCL_VERTEX_COLORS", vertex_colors),     d("PHONGCL_GOURAUD", gouraud),
           d("PHONGCL_PHONG_SHADING", phong_shading),     d("PHONGCL_SPECULAR", specular),
-          d("PHONGCL_PACKETS", packets),         d("PHONGCL_BVH4", bvh4)};
+          d("PHONGCL_PACKETS", packets),         d("PHONGCL_BVH4", bvh4),
+          d("PHONGCL_ANISOTROPY", anisotropy),   d("PHONGCL_SUPERSAMPLING", supersampling)};
 }
 
 std::string KernelFeatures::build_options() const {
@@ -23,6 +24,7 @@ KernelFeatures scene_features(const Scene& scene, const SceneGeometry& geometry,
   KernelFeatures f;
   f.shadows = scene.render.shadows;
   f.blinn = scene.render.specular_model == SpecularModel::blinn;
+  f.supersampling = scene.render.supersampling > 1;
   for (const auto& s : lights.samples) {
     switch (s.kind) {
       case SampleKind::point: f.has_point = true; break;
@@ -37,7 +39,10 @@ KernelFeatures scene_features(const Scene& scene, const SceneGeometry& geometry,
     f.gouraud |= o.shading == Shading::gouraud;
     f.phong_shading |= o.shading == Shading::phong;
     const Material& m = scene.materials.at(o.material);
-    f.specular |= m.ks.x != 0.0 || m.ks.y != 0.0 || m.ks.z != 0.0;
+    const bool specular = m.ks.x != 0.0 || m.ks.y != 0.0 || m.ks.z != 0.0;
+    f.specular |= specular;
+    // Without ks the anisotropic exponent multiplies nothing: such a scene needs no anisotropy code.
+    f.anisotropy |= specular && m.anisotropic;
   }
   return f;
 }

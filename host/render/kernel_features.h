@@ -18,6 +18,8 @@ struct KernelFeatures {
   bool gouraud = false;        // some object is gouraud-shaded
   bool phong_shading = false;  // some object is phong-shaded (needs interpolated normals)
   bool specular = false;       // some object's material has ks != 0
+  bool anisotropy = false;     // some object's material has `anisotropy` and ks != 0 (its highlight is seen)
+  bool supersampling = false;  // render.supersampling > 1: k x k sub-sample launches per band, summed
   bool packets = true;         // kernel variant: 16-light packets (1) or the scalar light loop (0)
   bool bvh4 = true;            // kernel variant: packets traverse the 4-wide BVH (1) or the binary one (0)
 

@@ -13,7 +13,10 @@ static_assert(sizeof(PclObject) == 64 && offsetof(PclObject, shininess) == 48 &&
               offsetof(PclObject, vertex_colors) == 56);
 static_assert(sizeof(PclLight) == 64 && offsetof(PclLight, axis) == 32 && offsetof(PclLight, cone_k) == 48 &&
               offsetof(PclLight, flags) == 60);
-static_assert(sizeof(PclCamera) == 80 && offsetof(PclCamera, width) == 64);
+static_assert(sizeof(PclAnisotropy) == 16 && offsetof(PclAnisotropy, shininess_v) == 12);
+static_assert(offsetof(PclObject, anisotropic) == 60);
+static_assert(sizeof(PclCamera) == 80 && offsetof(PclCamera, width) == 64 && offsetof(PclCamera, samples) == 72 &&
+              offsetof(PclCamera, sub) == 76);
 static_assert(sizeof(PclHit) == 80 && offsetof(PclHit, triangle) == 64 && offsetof(PclHit, object) == 68);
 static_assert(sizeof(PclBvh4Node) == 128 && offsetof(PclBvh4Node, bmax_x) == 48 &&
               offsetof(PclBvh4Node, child) == 96 && offsetof(PclBvh4Node, count) == 112);
@@ -25,6 +28,8 @@ std::vector<unsigned> expected_layout() {
           offsetof(PclLight, cone_k),   offsetof(PclLight, flags),  offsetof(PclCamera, width),
           offsetof(PclHit, triangle),   offsetof(PclHit, object),     offsetof(PclBvhNode, bmax),
           offsetof(PclLight, axis),     sizeof(PclBvh4Node),          offsetof(PclBvh4Node, bmax_x),
-          offsetof(PclBvh4Node, child), offsetof(PclBvh4Node, count)};
+          offsetof(PclBvh4Node, child), offsetof(PclBvh4Node, count), sizeof(PclAnisotropy),
+          offsetof(PclAnisotropy, shininess_v), offsetof(PclObject, anisotropic), offsetof(PclCamera, samples),
+          offsetof(PclCamera, sub)};
 }
 }  // namespace phongcl

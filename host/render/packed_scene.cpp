@@ -19,6 +19,7 @@ glm::vec4 to_vec4(const glm::dvec3& v) { return glm::vec4(glm::vec3(v), 0.0f); }
 // A world position relative to the origin, rounded to float after the subtraction.
 glm::vec3 relative(const glm::dvec3& p, const glm::dvec3& origin) { return glm::vec3(p - origin); }
 float max_abs(const glm::vec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
+double max_abs(const glm::dvec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
 
 // Spreads the low 10 bits of v to every third bit (Morton code helper).
 std::uint32_t spread_bits(std::uint32_t v) {
@@ -79,6 +80,8 @@ PclCamera pack_camera(const Camera& c, const glm::dvec3& origin) {
   store3(cam.up, u * ty);
   cam.width = static_cast<pcl_uint>(c.width);
   cam.height = static_cast<pcl_uint>(c.height);
+  cam.samples = 1;
+  cam.sub = 0;
   return cam;
 }
 
@@ -93,6 +96,7 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
   PackedScene p;
   p.origin = kernel_origin(scene);
   p.camera = pack_camera(scene.camera, p.origin);
+  p.camera.samples = static_cast<pcl_uint>(scene.render.supersampling);
   p.features = scene_features(scene, g, lights);
   p.nodes = bvh.nodes;
   if (p.features.shadows) {
@@ -113,17 +117,34 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
     p.triangles[i] = PclTriangle{{t[0], t[1], t[2]}, g.triangle_object[src]};
   }
 
-  for (const auto& o : g.objects) {
+  PHONGCL_CHECK(g.objects.size() == scene.objects.size(), "pack_scene: one ObjectInfo per scene object");
+  for (std::size_t oi = 0; oi < g.objects.size(); ++oi) {
+    const ObjectInfo& o = g.objects[oi];
     const Material& m = scene.materials.at(o.material);
     PclObject po{};
     store3(po.ka, m.ka);
     store3(po.kd, m.kd);
     store3(po.ks, m.ks);
-    po.shininess = static_cast<float>(m.shininess);
+    po.shininess = static_cast<float>(m.anisotropic ? m.anisotropy.shininess_u : m.shininess);
     po.shading = o.shading == Shading::flat ? PCL_SHADING_FLAT
                  : o.shading == Shading::gouraud ? PCL_SHADING_GOURAUD : PCL_SHADING_PHONG;
     po.vertex_colors = o.vertex_colors ? 1u : 0u;
+    po.anisotropic = m.anisotropic ? 1u : 0u;
     p.objects.push_back(po);
+    if (p.features.anisotropy) {
+      // SCENE_FORMAT.md "Anisotropic highlights": a = normalize(M3 axis), M3 the 3x3 part of the object's transform
+      // applied as to a direction (not the normals' inverse transpose), in double, then rounded.
+      PclAnisotropy pa{};
+      if (m.anisotropic) {
+        // Scaled to a largest component of 1 before and after M3, so that no scale in the format's range can
+        // underflow or overflow the vector before it is normalised.
+        const glm::dvec3 axis = m.anisotropy.axis / max_abs(m.anisotropy.axis);
+        const glm::dvec3 a = glm::dmat3(scene.objects[oi].transform.matrix()) * axis;
+        store3(pa.axis, glm::normalize(a / max_abs(a)));
+        pa.shininess_v = static_cast<float>(m.anisotropy.shininess_v);
+      }
+      p.anisotropy.push_back(pa);
+    }
   }
 
   // Positions with, in w, the largest coordinate magnitude over the vertex's fan (its triangles' vertices): the

@@ -1,6 +1,7 @@
 // The scene packed into the flat arrays the kernels read (kernels/shared/types.h): triangles in BVH leaf order,
 // render vertices, per-object materials, light samples, the camera. Only what the scene uses gets a buffer
-// (normals only with phong or gouraud objects, colours only with vertex colours, gouraud lists only with gouraud).
+// (normals only with phong or gouraud objects, colours only with vertex colours, gouraud lists only with gouraud,
+// the per-object anisotropy only with anisotropic materials).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -27,6 +28,7 @@ struct PackedScene {
   std::vector<glm::vec4> tri_verts;    // 3 per triangle, BVH order
   std::vector<PclTriangle> triangles;  // BVH order
   std::vector<PclObject> objects;
+  std::vector<PclAnisotropy> anisotropy;  // one per object when features.anisotropy, else empty
   std::vector<glm::vec4> positions;    // render vertices; w: the offset magnitude of the vertex's fan (offset.cl)
   std::vector<glm::vec4> normals;      // empty unless phong or gouraud shading is used
   std::vector<glm::vec4> colors;       // empty unless vertex colours are used

@@ -43,11 +43,18 @@ typedef struct {
   float ka[4];
   float kd[4];
   float ks[4];
-  float shininess;
+  float shininess;        /* the exponent; for an anisotropic material its shininess_u */
   pcl_uint shading;       /* PCL_SHADING_* */
   pcl_uint vertex_colors; /* 1: the vertex colour replaces ka and kd */
-  pcl_uint pad;
+  pcl_uint anisotropic;   /* 1: the material has `anisotropy` (read only with PHONGCL_ANISOTROPY; PclAnisotropy) */
 } PclObject; /* 64 bytes */
+
+/* The anisotropic highlight of an object (SCENE_FORMAT.md "Anisotropic highlights"), in a buffer indexed like the
+   objects that only scenes with anisotropic materials get (zero for the others). */
+typedef struct {
+  float axis[3];     /* a = normalize(M3 axis): the object's axis in world space, a unit direction */
+  float shininess_v; /* the exponent across the axis (shininess_u is PclObject.shininess) */
+} PclAnisotropy; /* 16 bytes */
 
 #define PCL_SHADING_FLAT 0u
 #define PCL_SHADING_GOURAUD 1u
@@ -105,7 +112,9 @@ typedef struct {
   float up[4];      /* u' * t_y */
   pcl_uint width;
   pcl_uint height;
-  pcl_uint pad[2];
+  pcl_uint samples; /* render.supersampling k: k x k camera rays per pixel (1: one ray) */
+  pcl_uint sub;     /* the sub-sample a launch traces, j k + i (SCENE_FORMAT.md "Camera"; read only with
+                       PHONGCL_SUPERSAMPLING) */
 } PclCamera; /* 80 bytes */
 
 /* Primary hit record, one per pixel (the wavefront's hit buffer). */
