@@ -38,7 +38,11 @@ std::set<std::string> features(const json& j) {
       if (k == "shadows") out.insert(std::string("render.shadows=") + (v.get<bool>() ? "true" : "false"));
     }
   for (const auto& [name, m] : j["materials"].items())
-    for (const auto& [k, v] : m.items()) out.insert("material." + k);
+    for (const auto& [k, v] : m.items()) {
+      out.insert("material." + k);
+      if (k == "anisotropy")
+        for (const auto& [ak, av] : v.items()) out.insert("material.anisotropy." + ak);
+    }
   for (const auto& o : j["objects"]) {
     const std::string kind = o.contains("mesh") ? "mesh" : o["shape"].get<std::string>();
     for (const auto& [k, v] : o.items()) out.insert("object." + kind + "." + k);
@@ -66,7 +70,10 @@ const std::vector<std::string> required = {
     "camera.eye", "camera.target", "camera.up", "camera.fov_y", "camera.width", "camera.height",
     "render.shadows", "render.ambient", "render.background", "render.specular_model",
     "render.specular_model=phong", "render.specular_model=blinn", "render.shadows=true", "render.shadows=false",
+    "render.supersampling",
     "material.ka", "material.kd", "material.ks", "material.shininess", "material.vertex_colors",
+    "material.anisotropy", "material.anisotropy.axis", "material.anisotropy.shininess_u",
+    "material.anisotropy.shininess_v",
     "object.mesh.mesh", "object.mesh.material", "object.mesh.shading", "object.mesh.normals",
     "object.mesh.crease_angle", "object.mesh.transform",
     "object.mesh:.off", "object.mesh:.obj", "object.mesh:.ply", "object.mesh:.stl",
