@@ -82,8 +82,8 @@ std::int64_t max_ulps(const Image& a, const Image& b) {
 TEST(DeviceAnisotropy, EqualExponentsRenderBlinnBitForBit) {
   const char* s = "37.5";
   const std::string plain_metal = std::string(R"("shininess": )") + s;
-  const std::string aniso_metal = std::string(R"("anisotropy": {"axis": [0.3, 1, 0.2], "shininess_u": )") + s +
-                                  R"(, "shininess_v": )" + s + "}";
+  const std::string aniso_metal =
+      std::string(R"("anisotropy": {"axis": [0.3, 1, 0.2], "shininess_u": )") + s + R"(, "shininess_v": )" + s + "}";
   for (bool packets : {true, false}) {
     PreparedScene blinn = from_json(limit_json("blinn", plain_metal));
     ASSERT_FALSE(blinn.packed.features.anisotropy);
@@ -107,9 +107,8 @@ TEST(DeviceAnisotropy, EqualExponentsRenderBlinnBitForBit) {
 // through a rotation and a non-uniform scale, an axis along the normal at the poles of the spheres, gouraud with the
 // negated vertex normal on the back of the panel, both specular models, both light loops.
 TEST(DeviceAnisotropy, KernelsMatchDoubleReference) {
-  const std::string metals[] = {
-      R"("anisotropy": {"axis": [0, 1, 0], "shininess_u": 6, "shininess_v": 240})",
-      R"("anisotropy": {"axis": [1, 0.2, 0.5], "shininess_u": 300, "shininess_v": 9})"};
+  const std::string metals[] = {R"("anisotropy": {"axis": [0, 1, 0], "shininess_u": 6, "shininess_v": 240})",
+                                R"("anisotropy": {"axis": [1, 0.2, 0.5], "shininess_u": 300, "shininess_v": 9})"};
   for (int mi = 0; mi < 2; ++mi)
     for (const char* model : {"phong", "blinn"})
       for (bool packets : {true, false}) {
@@ -126,8 +125,8 @@ TEST(DeviceAnisotropy, KernelsMatchDoubleReference) {
         EXPECT_EQ(st.nonfinite_pixels, 0u);
         const ToleranceResult r = count_within(out, ref, 1e-4, 1e-4);
         const ImageError e = compare_images(out, ref);
-        std::printf("metal %d, %s, %s: %.4f%% within, RMSE %.3g, max %.3g\n", mi, model,
-                    packets ? "packets" : "scalar", 100.0 * r.fraction_within(), e.rmse, e.max_abs);
+        std::printf("metal %d, %s, %s: %.4f%% within, RMSE %.3g, max %.3g\n", mi, model, packets ? "packets" : "scalar",
+                    100.0 * r.fraction_within(), e.rmse, e.max_abs);
         EXPECT_GE(r.fraction_within(), 0.999) << metal << " " << model << (packets ? " packets" : " scalar");
         if (r.fraction_within() < 0.999) test::save_failure_images("anisotropy", out, ref);
       }
