@@ -1,11 +1,15 @@
-// Tests of the mesh reader (SCENE_FORMAT.md "Objects", "Materials and vertex colours"): OFF, OBJ, PLY, STL; fan
-// triangulation order; integer and float colours; file normals; every error names the file (and the line for OFF).
+// Tests of the mesh readers (SCENE_FORMAT.md "Objects", "Materials and vertex colours"): OFF, OBJ, PLY, STL; fan
+// triangulation order; integer and float colours; file normals; hand-made files of known contents in every format
+// and encoding; every data/ mesh reads to the same bits as OpenMesh (or the earlier OFF reader) gave; each class
+// of malformed file is an InputError naming the file and the line (text) or byte offset (binary).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <algorithm>
+#include <cstring>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <unistd.h>
 
@@ -50,15 +54,19 @@ std::string load_error(const fs::path& file) {
   return "";
 }
 
-// Expects an InputError whose message starts with the file name and contains `what` (and ":line:" when line > 0).
-void expect_error(const fs::path& file, const std::string& what, int line = 0) {
+// Expects an InputError whose message starts with the file name, names `where` right after it ("line 4",
+// "byte 96") when given, and contains `what`.
+void expect_error_at(const fs::path& file, const std::string& what, const std::string& where) {
   const std::string msg = load_error(file);
   ASSERT_FALSE(msg.empty()) << file << " loaded without an error";
   EXPECT_EQ(msg.rfind(file.string(), 0), 0u) << msg;
   EXPECT_NE(msg.find(what), std::string::npos) << msg;
-  if (line > 0) {
-    EXPECT_NE(msg.find(file.string() + ":" + std::to_string(line) + ":"), std::string::npos) << msg;
+  if (!where.empty()) {
+    EXPECT_EQ(msg.rfind(file.string() + ": " + where + ": ", 0), 0u) << msg;
   }
+}
+void expect_error(const fs::path& file, const std::string& what, int line = 0) {
+  expect_error_at(file, what, line > 0 ? "line " + std::to_string(line) : "");
 }
 
 TEST(MeshIo, OffPolygonsFanFromTheirFirstVertex) {
@@ -78,10 +86,11 @@ TEST(MeshIo, OffPolygonsFanFromTheirFirstVertex) {
   EXPECT_EQ(read_mesh_openmesh(f).triangles, want);
 }
 
-TEST(MeshIo, ObjPolygonOrderThroughOpenMesh) {
+TEST(MeshIo, ObjPolygonOrder) {
   const auto f = write_file("fan.obj", "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\nf 3 4 5 1 2\n");
   const std::vector<Tri> want = {{2, 3, 4}, {2, 4, 0}, {2, 0, 1}};
   EXPECT_EQ(load_mesh(f).triangles, want);
+  EXPECT_EQ(read_mesh_openmesh(f).triangles, want);
 }
 
 TEST(MeshIo, IntegerOffColoursAreDividedBy255) {
@@ -181,9 +190,9 @@ TEST(MeshIo, PlyByteColoursAndNormals) {
   EXPECT_EQ(m.normals[2], glm::dvec3(0, 1, 0));
 }
 
-TEST(MeshIo, PlyFloatColoursArriveQuantisedByOpenMesh) {
-  // OpenMesh 9's PLY reader turns float colours into bytes (floor(255 c)): a known loss of at most 1/255, which
-  // this test pins down so that a change in OpenMesh is noticed.
+TEST(MeshIo, PlyFloatColoursAreQuantisedAsOpenMeshDid) {
+  // OpenMesh 9's PLY reader turned float colours into bytes (int(255 c)): a known loss of at most 1/255 that the
+  // strict reader keeps, so that data/meshes/hexagon_fan.ply and every scene using it render as before.
   const auto f = write_file("f.ply", std::string(ply_header("float")) +
                                          "0 0 0 0 0 1 0.25 0.5 0.75 1\n1 0 0 0 0 1 0 1 0 1\n"
                                          "0 1 0 0 0 1 0.1 0.2 0.3 1\n3 0 1 2\n");
@@ -245,7 +254,8 @@ TEST(MeshIoErrors, GarbageFiles) {
 
 TEST(MeshIoErrors, TruncatedOff) {
   // OpenMesh returns true with phantom faces here; we name the line where the file ends.
-  expect_error(write_file("trunc_v.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1\n"), "ends early", 5);
+  expect_error(write_file("trunc_v.off", "OFF\n4 2 0\n0.000 0.000 0.000\n1.000 0 0\n0 1\n"), "ends early", 5);
+  expect_error(write_file("short_v.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1\n"), "more than the file's 26 bytes", 2);
   expect_error(write_file("trunc_f.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3\n"),
                "ends early", 8);
   expect_error(write_file("trunc_h.off", "OFF\n"), "counts");
@@ -262,8 +272,8 @@ TEST(MeshIoErrors, BadNumbersInOff) {
   expect_error(write_file("neg.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), "out of range", 6);
   expect_error(write_file("count.off", "OFF\n-3 1 0\n"), "bad vertex count", 2);
   expect_error(write_file("words.off", "OFF\n3 1 0 7\n"), "counts", 2);
-  // A header claiming a billion vertices in a tiny file fails at the end of the file, without a huge allocation.
-  expect_error(write_file("claim.off", "OFF\n1000000000 1 0\n0 0 0\n"), "ends early");
+  // A header claiming a billion vertices in a tiny file fails at the counts, before anything is reserved.
+  expect_error(write_file("claim.off", "OFF\n1000000000 1 0\n0 0 0\n"), "more than the file's 25 bytes", 2);
 }
 
 TEST(MeshIoErrors, MeshWithNoFace) {
@@ -287,6 +297,12 @@ TEST(MeshIo, CgalOffFilesLoadAndAgreeWithOpenMesh) {
     if (entry.path().extension() != ".off") continue;
     ++files;
     SCOPED_TRACE(entry.path().string());
+    if (entry.path().filename() == "prim.off") {
+      // Its header declares 7 faces and its body holds 8: the counts disagree, an error since the strict readers
+      // (OpenMesh and the earlier reader dropped the eighth face, a triangle of three vertices of its own).
+      expect_error(entry.path(), "after the last of the 7 faces the header declares", 24);
+      continue;
+    }
     TriMesh m;
     ASSERT_NO_THROW(m = load_mesh(entry.path()));
     EXPECT_FALSE(m.triangles.empty());
@@ -306,6 +322,337 @@ TEST(MeshIo, CgalOffFilesLoadAndAgreeWithOpenMesh) {
   }
   EXPECT_GE(files, 130u);
   EXPECT_GE(compared, 120u);
+}
+
+// Every OBJ, PLY and STL file of data/ (CGAL's and phongcl's own) reads to the same positions, triangles, normals
+// and colours as OpenMesh 9 gives them (the reader before the strict ones), or fails with both (b9.ply: no face).
+TEST(MeshIo, DataObjPlyStlFilesAgreeWithOpenMeshBitForBit) {
+  std::size_t compared = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(PHONGCL_DATA_DIR)) {
+    const auto ext = entry.path().extension();
+    if (ext != ".obj" && ext != ".ply" && ext != ".stl") continue;
+    SCOPED_TRACE(entry.path().string());
+    std::string om_error;
+    TriMesh om;
+    try {
+      om = read_mesh_openmesh(entry.path());
+    } catch (const InputError& e) {
+      om_error = e.what();
+    }
+    if (!om_error.empty()) {
+      EXPECT_NE(load_error(entry.path()), "") << "OpenMesh refuses it: " << om_error;
+      continue;
+    }
+    const TriMesh m = load_mesh(entry.path());
+    ++compared;
+    EXPECT_EQ(m.positions, om.positions);
+    EXPECT_EQ(m.triangles, om.triangles);
+    EXPECT_EQ(m.normals, om.normals);
+    EXPECT_EQ(m.colors, om.colors);
+  }
+  EXPECT_GE(compared, 7u);  // pig.stl, sphere.stl, sphere.ply, colored_tetra.ply, bipyramid, hexagon_fan, prism
+}
+
+
+// ---- hand-made files of known contents, every format and encoding ---------------------------------------------
+
+// Little- or big-endian bytes of scalars, for binary PLY and STL.
+struct Bytes {
+  std::string data;
+  bool big = false;
+  template <class T>
+  Bytes& put(T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    if (big) std::reverse(b, b + sizeof(T));
+    data.append(b, sizeof(T));
+    return *this;
+  }
+};
+
+// A unit square of two triangles in the z = 0 plane: vertex 3 is (1, 1, 0.1f), so float rounding shows.
+std::string square_ply_body(bool big, bool doubles) {
+  Bytes b;
+  b.big = big;
+  const double p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.1}};
+  const unsigned char c[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {10, 20, 30}};
+  for (int v = 0; v < 4; ++v) {
+    for (int a = 0; a < 3; ++a) doubles ? (void)b.put(p[v][a]) : (void)b.put(static_cast<float>(p[v][a]));
+    for (int a = 0; a < 3; ++a) b.put(static_cast<float>(a == 2 ? 1 : 0));
+    for (int a = 0; a < 3; ++a) b.put(c[v][a]);
+  }
+  b.put<unsigned char>(3).put<std::int32_t>(0).put<std::int32_t>(1).put<std::int32_t>(2);
+  b.put<unsigned char>(3).put<std::int32_t>(1).put<std::int32_t>(3).put<std::int32_t>(2);
+  return b.data;
+}
+std::string square_ply_header(const char* format, const char* coord_type) {
+  const std::string t = coord_type;
+  return std::string("ply\nformat ") + format + " 1.0\ncomment phongcl test\nelement vertex 4\nproperty " + t +
+         " x\nproperty " + t + " y\nproperty " + t + " z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+         "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 2\n"
+         "property list uchar int vertex_indices\nend_header\n";
+}
+void expect_square(const TriMesh& m) {
+  EXPECT_EQ(m.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, double(0.1f)}}));
+  EXPECT_EQ(m.triangles, (std::vector<Tri>{{0, 1, 2}, {1, 3, 2}}));
+  EXPECT_EQ(m.normals, std::vector<glm::dvec3>(4, glm::dvec3(0, 0, 1)));
+  ASSERT_EQ(m.colors.size(), 4u);
+  EXPECT_EQ(m.colors[0], glm::dvec3(1, 0, 0));
+  EXPECT_EQ(m.colors[3], glm::dvec3(10, 20, 30) / 255.0);
+}
+
+TEST(MeshIo, PlyAsciiAndBinaryOfKnownContents) {
+  // The same square in ASCII, binary little- and big-endian, float and double coordinates (a double is stored as
+  // the float it rounds to, as OpenMesh did); OpenMesh reads each to the same bits.
+  const std::string ascii = square_ply_header("ascii", "float") +
+                            "0 0 0 0 0 1 255 0 0\n1 0 0 0 0 1 0 255 0\n0 1 0 0 0 1 0 0 255\n1 1 0.1 0 0 1 10 20 30\n"
+                            "3 0 1 2\n3 1 3 2\n";
+  const fs::path files[] = {
+      write_file("sq_ascii.ply", ascii),
+      write_file("sq_le.ply", square_ply_header("binary_little_endian", "float") + square_ply_body(false, false)),
+      write_file("sq_be.ply", square_ply_header("binary_big_endian", "float") + square_ply_body(true, false)),
+      write_file("sq_le_double.ply", square_ply_header("binary_little_endian", "double") + square_ply_body(false, true)),
+      write_file("sq_be_double.ply", square_ply_header("binary_big_endian", "double") + square_ply_body(true, true))};
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.string());
+    const TriMesh m = load_mesh(f);
+    expect_square(m);
+    const TriMesh om = read_mesh_openmesh(f);
+    EXPECT_EQ(om.positions, m.positions);
+    EXPECT_EQ(om.triangles, m.triangles);
+    EXPECT_EQ(om.normals, m.normals);
+    EXPECT_EQ(om.colors, m.colors);
+  }
+}
+
+std::string binary_stl(const std::vector<std::array<float, 9>>& tris, std::uint32_t announced = UINT32_MAX) {
+  Bytes b;
+  b.data = std::string(80, ' ');
+  b.data.replace(0, 14, "binary phongcl");
+  b.put<std::uint32_t>(announced == UINT32_MAX ? static_cast<std::uint32_t>(tris.size()) : announced);
+  for (const auto& t : tris) {
+    for (int a = 0; a < 3; ++a) b.put(0.0f);
+    for (const float x : t) b.put(x);
+    b.put<std::uint16_t>(0);
+  }
+  return b.data;
+}
+
+TEST(MeshIo, StlAsciiAndBinaryOfKnownContents) {
+  // Two triangles sharing an edge: four vertices numbered in order of first appearance, -0 merged with 0 (as
+  // OpenMesh's vertex map does), a degenerate triangle (a vertex twice) dropped. OpenMesh reads both alike.
+  const std::vector<std::array<float, 9>> tris = {
+      {0, 0, 0, 1, 0, 0, 0, 1, 0}, {1, 0, 0, 1, 1, 0.1f, -0.0f, 1, 0}, {0, 0, 0, 1, 0, 0, 0, 0, 0}};
+  const auto bin = write_file("two.stl", binary_stl(tris));
+  const auto ascii = write_file("two_ascii.stl",
+                                "solid two\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+                                "   vertex 0 1 0\n  endloop\n endfacet\n FACET NORMAL 0 0 1\n  OUTER LOOP\n"
+                                "   VERTEX 1 0 0\n   VERTEX 1 1 0.1\n   VERTEX -0 1 0\n  ENDLOOP\n ENDFACET\n"
+                                " facet normal 0 0 0\n outer loop vertex 0 0 0 vertex 1 0 0 vertex 0 0 0 endloop\n"
+                                " endfacet\nendsolid two\n");
+  for (const auto& f : {bin, ascii}) {
+    SCOPED_TRACE(f.string());
+    const TriMesh m = load_mesh(f);
+    EXPECT_EQ(m.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, double(0.1f)}}));
+    EXPECT_EQ(m.triangles, (std::vector<Tri>{{0, 1, 2}, {1, 3, 2}}));
+    EXPECT_TRUE(m.normals.empty());
+    EXPECT_TRUE(m.colors.empty());
+    const TriMesh om = read_mesh_openmesh(f);
+    EXPECT_EQ(om.positions, m.positions);
+    EXPECT_EQ(om.triangles, m.triangles);
+  }
+}
+
+TEST(MeshIo, ObjNegativeIndicesRepeatedCornersAndIgnoredStatements) {
+  // Negative indices count back from the last vertex read so far; a repeated corner is removed from its face (as
+  // OpenMesh does); o, g, s, usemtl, mtllib, vt and l statements are accepted and carry nothing.
+  const auto f = write_file("neg.obj", "mtllib none.mtl\no thing\ng part\ns off\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                       "vt 0 0\nvt 1 0 0\nusemtl red\nf -3/1 -2/2 -1/1\nv 1 1 0\nf 2 4 4 3 # dup\n"
+                                       "l 1 2\n");
+  const TriMesh m = load_mesh(f);
+  EXPECT_EQ(m.triangles, (std::vector<Tri>{{0, 1, 2}, {1, 3, 2}}));
+  EXPECT_EQ(read_mesh_openmesh(f).triangles, m.triangles);
+}
+
+// ---- malformed files: each class is an InputError naming the file and the line or byte -------------------------
+
+const char* tri_obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+TEST(MeshIoMalformed, ObjBadIndices) {
+  expect_error(write_file("zero.obj", std::string(tri_obj) + "f 0 1 2\n"), "index 0", 4);
+  expect_error(write_file("past.obj", std::string(tri_obj) + "f 1 2 4\n"), "out of range", 4);
+  expect_error(write_file("negpast.obj", std::string(tri_obj) + "f -4 1 2\n"), "out of range", 4);
+  expect_error(write_file("vn.obj", std::string(tri_obj) + "vn 0 0 1\nf 1//1 2//2 3//1\n"), "normal index 2", 5);
+  expect_error(write_file("vt.obj", std::string(tri_obj) + "f 1/1 2/1 3/1\n"), "texture coordinate index", 4);
+  expect_error(write_file("word.obj", std::string(tri_obj) + "f 1 2 x\n"), "bad face corner 'x'", 4);
+  expect_error(write_file("slashes.obj", std::string(tri_obj) + "f 1/1/1/1 2 3\n"), "bad face corner", 4);
+  expect_error(write_file("two.obj", std::string(tri_obj) + "f 1 2\n"), "at least three", 4);
+}
+
+TEST(MeshIoMalformed, ObjNonFiniteOrUnparsableNumbers) {
+  expect_error(write_file("nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "bad coordinate 'nan'", 1);
+  expect_error(write_file("inf.obj", "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n"), "not a finite float", 2);
+  expect_error(write_file("big.obj", "v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n"), "not a finite float", 3);
+  expect_error(write_file("1x.obj", "v 0 0 0\nv 1x 0 0\nv 0 1 0\nf 1 2 3\n"), "bad coordinate '1x'", 2);
+  expect_error(write_file("vn_nan.obj", std::string(tri_obj) + "vn 0 nan 1\nf 1 2 3\n"), "bad number", 4);
+  expect_error(write_file("count.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "found 2 value(s)", 1);
+  expect_error(write_file("negcol.obj", "v 0 0 0 1 -1 0\nv 1 0 0 1 1 1\nv 0 1 0 1 1 1\nf 1 2 3\n"),
+               "negative colour", 1);
+  expect_error(write_file("mixcol.obj", "v 0 0 0 1 1 1\nv 1 0 0\nv 0 1 0 1 1 1\nf 1 2 3\n"), "line 2 has none", 3);
+  expect_error(write_file("mixcol2.obj", "v 0 0 0 1 1 1\nv 1 0 0\nf 1 2 1\n"), "has no colour", 2);
+}
+
+TEST(MeshIoMalformed, ObjTrailingGarbage) {
+  expect_error(write_file("garbage.obj", std::string(tri_obj) + "f 1 2 3\nhello world\n"),
+               "unknown OBJ statement 'hello'", 5);
+  expect_error(write_file("binary.obj", std::string(tri_obj) + "f 1 2 3\n\x01\x02\x03\n"), "unknown OBJ", 5);
+}
+
+const std::string tri_ply_header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                   "end_header\n";  // 9 lines
+
+TEST(MeshIoMalformed, PlyTruncated) {
+  // Cut in the middle of the vertex list: ASCII names the line after the last, binary the byte where it ends.
+  expect_error(write_file("trunc.ply", tri_ply_header + "0.0 0.0 0.0\n1.0 0.0 0.0\n"), "ends early: expected vertex 2",
+               12);
+  // So short that the count cannot fit: that is found at the header's element line, before anything is reserved.
+  expect_error(write_file("short.ply", tri_ply_header + "0 0 0\n1 0 0\n"), "announces 3 vertex elements", 3);
+  expect_error(write_file("trunc_line.ply", tri_ply_header + "0 0 0\n1 0 0\n0 1\n3 0 1 2\n"), "too few values", 12);
+  std::string bin = square_ply_header("binary_little_endian", "float") + square_ply_body(false, false);
+  const std::size_t header = square_ply_header("binary_little_endian", "float").size();
+  // Binary records of fixed size: a cut inside the vertex list is found at the list's start (the 4 vertices of 27
+  // bytes the header announces do not fit); a cut inside a face's index list where that list begins.
+  const std::string whole = bin;
+  bin.resize(header + 27 + 30);
+  expect_error_at(write_file("trunc_le.ply", bin), "announces 4 vertex elements of at least 27 bytes",
+                  "byte " + std::to_string(header));
+  bin = whole.substr(0, whole.size() - 2);
+  expect_error_at(write_file("trunc_face_le.ply", bin), "list vertex_indices of 3 values runs past the end",
+                  "byte " + std::to_string(whole.size() - 13));
+}
+
+TEST(MeshIoMalformed, PlyFaceIndexPastTheLastVertex) {
+  expect_error(write_file("past.ply", tri_ply_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), "vertex index 3 out of range",
+               13);
+  expect_error(write_file("negidx.ply", tri_ply_header + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), "out of range", 13);
+  std::string bin = square_ply_header("binary_little_endian", "float") + square_ply_body(false, false);
+  const std::size_t last_index = bin.size() - 4;
+  bin[last_index] = 4;  // the second face's last index: 2 -> 4
+  expect_error_at(write_file("past_le.ply", bin), "vertex index 4 out of range", "byte " + std::to_string(last_index));
+}
+
+TEST(MeshIoMalformed, PlyNonFiniteOrUnparsableNumbers) {
+  expect_error(write_file("nan.ply", tri_ply_header + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"), "bad x 'nan'", 11);
+  expect_error(write_file("1x.ply", tri_ply_header + "0 0 0\n1 0 0\n0 1x 0\n3 0 1 2\n"), "bad y '1x'", 12);
+  expect_error(write_file("idx.ply", tri_ply_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.0\n"), "bad vertex_indices", 13);
+  std::string bin = square_ply_header("binary_big_endian", "float") + square_ply_body(true, false);
+  const std::size_t y1 = square_ply_header("binary_big_endian", "float").size() + 27 + 4;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  Bytes be;
+  be.big = true;
+  be.put(nan);
+  bin.replace(y1, 4, be.data);
+  expect_error_at(write_file("nan_be.ply", bin), "y is not a finite float", "byte " + std::to_string(y1));
+  expect_error(write_file("col.ply", ply_header("uchar") + std::string("0 0 0 0 0 1 256 0 0 255\n1 0 0 0 0 1 0 0 0 0\n"
+                                                                       "0 1 0 0 0 1 0 0 0 0\n3 0 1 2\n")),
+               "not an integer of its type", 17);
+  expect_error(write_file("fcol.ply", ply_header("float") + std::string("0 0 0 0 0 1 1.5 0 0 1\n1 0 0 0 0 1 0 0 0 0\n"
+                                                                        "0 1 0 0 0 1 0 0 0 0\n3 0 1 2\n")),
+               "outside 0 ... 1", 17);
+}
+
+TEST(MeshIoMalformed, PlyCountsDisagreeWithTheBody) {
+  // More faces in the body than the header declares; a vertex line with a value too many; binary bytes left over.
+  expect_error(write_file("extra.ply", tri_ply_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"),
+               "after the last element the header declares", 14);
+  expect_error(write_file("wide.ply", tri_ply_header + "0 0 0\n1 0 0 7\n0 1 0\n3 0 1 2\n"), "one too many", 11);
+  expect_error(write_file("list.ply", tri_ply_header + "0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"), "too few values", 13);
+  const std::string bin = square_ply_header("binary_little_endian", "float") + square_ply_body(false, false);
+  expect_error_at(write_file("extra_le.ply", bin + "xy"), "2 byte(s) after the last element",
+                  "byte " + std::to_string(bin.size()));
+}
+
+TEST(MeshIoMalformed, PlyHeaderAnnouncesMoreThanTheFileHolds) {
+  // Fails at the header's count, before anything is reserved for two billion vertices.
+  const std::string huge = "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\n"
+                           "property float y\nproperty float z\nend_header\n";
+  expect_error_at(write_file("huge_le.ply", huge + std::string(24, '\0')), "announces 2000000000 vertex elements",
+                  "byte " + std::to_string(huge.size()));
+  const std::string huge_ascii = "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+                                 "property float z\nend_header\n0 0 0\n";
+  expect_error(write_file("huge.ply", huge_ascii), "announces 2000000000 vertex elements", 3);
+}
+
+TEST(MeshIoMalformed, PlyBadHeaders) {
+  expect_error(write_file("nofmt.ply", "ply\nelement vertex 1\n"), "before the format line", 2);
+  expect_error(write_file("fmt.ply", "ply\nformat binary 1.0\n"), "unknown PLY format", 2);
+  expect_error(write_file("kw.ply", "ply\nformat ascii 1.0\nelemnt vertex 3\n"), "unknown PLY header keyword", 3);
+  expect_error(write_file("noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"),
+               "no end_header", 0);
+  expect_error(write_file("noz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                     "end_header\n0 0\n"),
+               "needs properties x, y and z", 3);
+  expect_error(write_file("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\n"),
+               "unknown property type", 4);
+  expect_error(write_file("order.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                       "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                       "end_header\n"),
+               "comes before the vertex element", 3);
+}
+
+const std::string tri_stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                            "endloop\nendfacet\n";  // 8 lines
+
+TEST(MeshIoMalformed, StlAsciiCutOffInsideAFacet) {
+  expect_error(write_file("cut.stl", tri_stl + "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0"),
+               "ends early: expected a vertex coordinate", 12);
+  expect_error(write_file("noend.stl", tri_stl), "ends early: expected 'facet' or 'endsolid'", 9);
+}
+
+TEST(MeshIoMalformed, StlAsciiBadStructureNumbersAndGarbage) {
+  expect_error(write_file("nan.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 nan 0\n"), "bad a vertex", 4);
+  expect_error(write_file("1x.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 1x\n"), "'1x'", 4);
+  expect_error(write_file("four.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                      "vertex 0 1 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n"),
+               "expected 'endloop', found 'vertex'", 7);
+  expect_error(write_file("garbage.stl", tri_stl + "endsolid t\ntrailing garbage\n"), "expected 'solid'", 10);
+}
+
+TEST(MeshIoMalformed, StlBinaryNonFiniteAndSizeMismatch) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  // Triangle 1's second vertex y: byte 84 + 50 + 12 + 12 + 4.
+  expect_error_at(write_file("nan_b.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 1, nan, 0, 0, 1, 0}})),
+                  "not a finite float", "byte 162");
+  expect_error_at(write_file("inf_b.stl", binary_stl({{inf, 0, 0, 1, 0, 0, 0, 1, 0}})), "not a finite float",
+                  "byte 96");
+  // The header announces 100 triangles, the file holds one: truncated (or trailing bytes: one triangle announced,
+  // two held).
+  expect_error_at(write_file("short_b.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 100)), "announces 100 triangles",
+                  "byte 80");
+  expect_error_at(write_file("long_b.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 1, 0, 0, 0, 1, 0}}, 1)),
+                  "announces 1 triangles", "byte 80");
+  expect_error(write_file("tiny.stl", "abc"), "not an STL file");
+}
+
+TEST(MeshIoMalformed, OffCountsDisagreeWithTheBody) {
+  // More faces than the header declares (CGAL's prim.off has this shape), and plain trailing garbage.
+  expect_error(write_file("extra.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"),
+               "after the last of the 1 faces the header declares", 7);
+  expect_error(write_file("garbage.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\ngarbage\n"), "'garbage'", 8);
+}
+
+// The same readers from bytes in memory (the fuzz targets' entry) name the given label.
+TEST(MeshIoMalformed, ParseMeshFromBytesNamesItsLabel) {
+  try {
+    (void)parse_mesh("v 0 0 0\nf 1 1 2\n", "obj", "in-memory.obj");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("in-memory.obj: line 2: ", 0), 0u) << e.what();
+  }
+  EXPECT_FALSE(parse_mesh("OFF BINARY\n", "off", "b.off").has_value());  // binary OFF: load_mesh() only
+  EXPECT_THROW((void)parse_mesh("", "xyz", "m.xyz"), InputError);
 }
 
 }  // namespace

@@ -340,7 +340,12 @@ TEST(VertexNormals, CgalMeshesEverySchemeNoNaN) {
   for (const auto& entry : fs::directory_iterator(PHONGCL_DATA_DIR "/cgal")) {
     if (entry.path().extension() != ".off") continue;
     SCOPED_TRACE(entry.path().string());
-    const TriMesh m = load_mesh(entry.path());
+    TriMesh m;
+    try {
+      m = load_mesh(entry.path());
+    } catch (const InputError&) {
+      continue;  // refused by the strict reader (prim.off: more faces than its header declares)
+    }
     ++meshes;
     for (const NormalWeighting w : all_schemes)
       for (const double crease : {180.0, 40.0}) {

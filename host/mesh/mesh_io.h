@@ -1,13 +1,22 @@
-// Reads OBJ, OFF, PLY and STL meshes with OpenMesh into a TriMesh (SCENE_FORMAT.md "Objects": polygons
-// fan-triangulated from their first vertex, vertex colours and normals when the file has them). OpenMesh types
-// stay inside mesh/. Missing, unreadable, truncated or face-less files throw InputError naming the file.
+// Reads OBJ, OFF, PLY and STL meshes into a TriMesh (SCENE_FORMAT.md "Objects": polygons fan-triangulated from
+// their first vertex, vertex colours and normals when the file has them) with phongcl's strict readers
+// (mesh/mesh_readers.h). Missing, unreadable, malformed, truncated or face-less files throw InputError naming the
+// file and the line or byte offset. OpenMesh types stay inside mesh/.
 #pragma once
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "mesh/tri_mesh.h"
 
 namespace phongcl {
 
 TriMesh load_mesh(const std::filesystem::path& file);
+
+// The same readers on bytes in memory (the fuzz targets, tests): format is "obj", "off", "ply" or "stl"; name is
+// what messages call the file. std::nullopt for binary OFF, which only load_mesh() reads (through OpenMesh).
+std::optional<TriMesh> parse_mesh(std::string_view bytes, const std::string& format,
+                                  const std::filesystem::path& name);
 
 }  // namespace phongcl
