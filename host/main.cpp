@@ -1,7 +1,8 @@
-// phongcl CLI: subcommands render, devices (issue 2). Parses arguments, calls the library, and is the one place
+// phongcl CLI: subcommands render, devices, normals, bench, sweep; help and --version. Parses arguments, calls the library, and is the one place
 // that catches errors and maps them to exit codes (core/error.h).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "cl/cl_renderer.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/version.h"
 #include "image/image_compare.h"
 #include "image/image_io.h"
 #include "normals/normals_command.h"
@@ -210,9 +212,45 @@ int run_sweep_command(const SweepArgs& a) {
   return exit_ok;
 }
 
+// Levenshtein distance (insertions, deletions, substitutions of one character each cost 1).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// CLI11 reports a first word that names no subcommand as "A subcommand is required"; name the word instead, with
+// the nearest subcommand when one is close (at most half its length away).
+std::optional<std::string> unknown_subcommand_message(const CLI::App& app, const std::string& word) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    const std::string& name = sub->get_name();
+    if (name == word) return std::nullopt;
+    names += (names.empty() ? "" : ", ") + name;
+    const std::size_t d = edit_distance(word, name);
+    if (d < best_d) best_d = d, best = name;
+  }
+  std::string msg = "phongcl: unknown command '" + word + "'";
+  if (best_d <= std::max<std::size_t>(1, best.size() / 2)) msg += "; did you mean '" + best + "'?";
+  return msg + "\nCommands: " + names + " (phongcl --help, phongcl COMMAND --help)";
+}
+
 int run(int argc, char** argv) {
-  CLI::App app{"phongcl: an OpenCL Phong renderer (SCENE_FORMAT.md version 1)"};
+  CLI::App app{"phongcl: an OpenCL Phong renderer (SCENE_FORMAT.md version 1)", "phongcl"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("phongcl ") + version_string() + " (commit " + git_commit() + ")",
+                       "print the version and the git commit it was built from");
   std::string command;
   for (int i = 0; i < argc; ++i) command += (i ? " " : "") + std::string(argv[i]);
 
@@ -273,9 +311,22 @@ int run(int argc, char** argv) {
   sweep->add_option("--platform", sa.platform, "OpenCL platform: index or name substring");
   sweep->add_option("--device", sa.device, "OpenCL device: index or name substring");
 
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    if (word == "help") {
+      std::cout << app.help();
+      return exit_ok;
+    }
+    if (const auto msg = unknown_subcommand_message(app, word)) {
+      std::cerr << *msg << "\n";
+      return exit_usage;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

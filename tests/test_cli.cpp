@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <fstream>
 #include <regex>
 #include <thread>
@@ -242,6 +244,64 @@ TEST_F(Cli, InterruptLeavesNoOutput) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
+  expect_no_output();
+}
+
+
+TEST_F(Cli, MalformedObjAndStlAreBadInputWithLineOrByte) {
+  // The meshes sit in a sub-folder, so only the scene and that folder may be left in the test folder.
+  fs::create_directories(dir_ / "meshes");
+  std::ofstream(dir_ / "meshes" / "zero.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n";
+  std::string stl(84, '\0');
+  stl[80] = 1;  // one triangle whose first coordinate is NaN
+  std::string tri(50, '\0');
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&tri[12], &nan, 4);
+  std::ofstream(dir_ / "meshes" / "nan.stl", std::ios::binary) << stl + tri;
+  for (const auto& [mesh, where] : {std::pair<std::string, std::string>{"zero.obj", "line 4"}, {"nan.stl", "byte 96"}}) {
+    const auto f = write("bad.json", scene(R"({"mesh": "meshes/)" + mesh + R"(", "material": "m"})"));
+    const CliRun r = run(render_args(f));
+    EXPECT_EQ(r.code, 3) << r.output;
+    EXPECT_NE(r.output.find(mesh + ": " + where + ": "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("/objects/0/mesh"), std::string::npos) << r.output;
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_TRUE(e.path().filename() == "bad.json" || e.path().filename() == "meshes") << "left behind: " << e.path();
+  }
+}
+
+TEST_F(Cli, UnknownSubcommandNamesTheWordAndTheNearest) {
+  const CliRun r = run("rendr x.json");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown command 'rendr'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'render'?"), std::string::npos) << r.output;
+  const CliRun n = run("normal --surface torus");
+  EXPECT_EQ(n.code, 2) << n.output;
+  EXPECT_NE(n.output.find("did you mean 'normals'?"), std::string::npos) << n.output;
+  const CliRun far = run("frobnicate");
+  EXPECT_EQ(far.code, 2) << far.output;
+  EXPECT_NE(far.output.find("unknown command 'frobnicate'"), std::string::npos) << far.output;
+  EXPECT_EQ(far.output.find("did you mean"), std::string::npos) << far.output;
+}
+
+TEST_F(Cli, HelpAndVersion) {
+  const CliRun h = run("help");
+  EXPECT_EQ(h.code, 0) << h.output;
+  EXPECT_NE(h.output.find("render"), std::string::npos) << h.output;
+  EXPECT_NE(h.output.find("Usage: phongcl"), std::string::npos) << h.output;
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.code, 0) << v.output;
+  EXPECT_TRUE(std::regex_search(v.output, std::regex(R"(^phongcl [0-9]+\.[0-9]+\.[0-9]+ \(commit [0-9a-f]+|unknown\))")))
+      << v.output;
+}
+
+TEST_F(Cli, FileNormalsOnAMeshWithoutNormalsNamesSceneJsonPathAndMesh) {
+  write("plain.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const auto f = write("bad.json", scene(std::string(sphere) + R"(, {"mesh": "plain.off", "material": "m",
+                                                                    "normals": "file"})"));
+  const CliRun r = run(render_args(f));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("bad.json: /objects/1/normals: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("plain.off"), std::string::npos) << r.output;
   expect_no_output();
 }
 

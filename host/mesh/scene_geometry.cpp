@@ -50,8 +50,9 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
       }
       if (obj.normals == NormalWeighting::file) {
         if (mesh.normals.empty())
-          throw InputError(obj.mesh.string() + ": " + obj.json_path +
-                           "/normals: \"file\" but the mesh stores no vertex normals");
+          throw InputError(scene.file.string() + ": " + obj.json_path + "/normals: \"file\" but the mesh " +
+                           obj.mesh.string() +
+                           " stores no vertex normals (OBJ vn, PLY nx ny nz, NOFF; STL stores none)");
         cn = file_normals(mesh);
       }
     } else {
