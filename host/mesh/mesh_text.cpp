@@ -12,7 +12,9 @@
 
 namespace phongcl::mesh_text {
 
-void fail(const Source& src, const std::string& what) { throw InputError(src.name.string() + ": " + what); }
+void fail(const Source& src, const std::string& what) {
+  throw InputError(src.name.string() + ": " + what);
+}
 void fail_line(const Source& src, std::size_t line, const std::string& what) {
   throw InputError(src.name.string() + ": line " + std::to_string(line) + ": " + what);
 }
@@ -26,7 +28,9 @@ std::string quoted(std::string_view s) {
   return out + (s.size() > 40 ? "...'" : "'");
 }
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 namespace {
 

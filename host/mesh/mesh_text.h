@@ -20,7 +20,7 @@ struct Source {
   std::filesystem::path name;
 };
 
-[[noreturn]] void fail(const Source& src, const std::string& what);                    // "NAME: what"
+[[noreturn]] void fail(const Source& src, const std::string& what);                         // "NAME: what"
 [[noreturn]] void fail_line(const Source& src, std::size_t line, const std::string& what);  // "NAME: line N: what"
 [[noreturn]] void fail_byte(const Source& src, std::size_t byte, const std::string& what);  // "NAME: byte N: what"
 

@@ -34,9 +34,10 @@ using namespace mesh_text;
 // Statements of the OBJ format that carry nothing phongcl renders: accepted and skipped.
 bool ignored_statement(std::string_view k) {
   static constexpr std::string_view known[] = {
-      "o",    "g",    "s",      "mg",    "l",    "p",     "usemtl", "mtllib", "maplib", "usemap", "lod",
-      "bevel", "c_interp", "d_interp", "ctech", "stech", "cstype", "deg", "bmat", "step", "curv", "curv2",
-      "surf", "parm", "trim", "hole", "scrv", "sp",  "end",  "con",  "call",  "csh",  "shadow_obj", "trace_obj"};
+      "o",      "g",    "s",     "mg",       "l",        "p",          "usemtl",   "mtllib", "maplib",
+      "usemap", "lod",  "bevel", "c_interp", "d_interp", "ctech",      "stech",    "cstype", "deg",
+      "bmat",   "step", "curv",  "curv2",    "surf",     "parm",       "trim",     "hole",   "scrv",
+      "sp",     "end",  "con",   "call",     "csh",      "shadow_obj", "trace_obj"};
   for (const auto& s : known)
     if (k == s) return true;
   return false;
@@ -57,13 +58,19 @@ class ObjReader {
       const auto& t = lines.tokens('#');
       if (t.empty()) continue;
       const std::string_view k = t[0];
-      if (k == "v") vertex(t, lines.number());
-      else if (k == "vn") normals_.push_back(vec3(t, lines.number(), 3, 3, "vn nx ny nz"));
-      else if (k == "vt") (void)vec3(t, lines.number(), 1, 3, "vt u [v [w]]"), ++n_texcoords_;
-      else if (k == "vp") (void)vec3(t, lines.number(), 1, 3, "vp u [v [w]]");
-      else if (k == "f") has_faces_ = true;
+      if (k == "v")
+        vertex(t, lines.number());
+      else if (k == "vn")
+        normals_.push_back(vec3(t, lines.number(), 3, 3, "vn nx ny nz"));
+      else if (k == "vt")
+        (void)vec3(t, lines.number(), 1, 3, "vt u [v [w]]"), ++n_texcoords_;
+      else if (k == "vp")
+        (void)vec3(t, lines.number(), 1, 3, "vp u [v [w]]");
+      else if (k == "f")
+        has_faces_ = true;
       else if (!ignored_statement(k))
-        fail_line(src_, lines.number(), "unknown OBJ statement " + mesh_text::quoted(k) + " (trailing garbage or not OBJ)");
+        fail_line(src_, lines.number(),
+                  "unknown OBJ statement " + mesh_text::quoted(k) + " (trailing garbage or not OBJ)");
     }
     if (!mesh_.colors.empty() && mesh_.colors.size() != mesh_.positions.size())
       fail_line(src_, first_uncoloured_line_,
@@ -80,9 +87,12 @@ class ObjReader {
       const auto& t = again.tokens('#');
       if (t.empty()) continue;
       const std::string_view k = t[0];
-      if (k == "v") ++seen_v;
-      else if (k == "vt") ++seen_vt;
-      else if (k == "vn") ++seen_vn;
+      if (k == "v")
+        ++seen_v;
+      else if (k == "vt")
+        ++seen_vt;
+      else if (k == "vn")
+        ++seen_vn;
       if (k != "f") continue;
       const std::size_t line = again.number();
       if (t.size() < 4) fail_line(src_, line, "a face needs at least three vertices");
@@ -114,7 +124,8 @@ class ObjReader {
  private:
   float number(std::string_view s, std::size_t line, const char* what) const {
     float f = 0.0f;
-    if (!parse_float(s, f)) fail_line(src_, line, std::string("bad ") + what + " " + mesh_text::quoted(s) + " (not a finite float)");
+    if (!parse_float(s, f))
+      fail_line(src_, line, std::string("bad ") + what + " " + mesh_text::quoted(s) + " (not a finite float)");
     return f;
   }
 
@@ -139,7 +150,8 @@ class ObjReader {
       glm::dvec3 c;
       for (int a = 0; a < 3; ++a) {
         c[a] = number(t[static_cast<std::size_t>(a) + 4], line, "colour component");
-        if (c[a] < 0.0) fail_line(src_, line, "negative colour component " + mesh_text::quoted(t[static_cast<std::size_t>(a) + 4]));
+        if (c[a] < 0.0)
+          fail_line(src_, line, "negative colour component " + mesh_text::quoted(t[static_cast<std::size_t>(a) + 4]));
       }
       if (mesh_.colors.size() != mesh_.positions.size())
         fail_line(src_, line,
@@ -159,7 +171,8 @@ class ObjReader {
     std::size_t n = 0, start = 0;
     for (std::size_t i = 0; i <= s.size(); ++i) {
       if (i == s.size() || s[i] == '/') {
-        if (n == 3) fail_line(src_, line, "bad face corner " + mesh_text::quoted(s) + " (expected v, v/vt, v/vt/vn or v//vn)");
+        if (n == 3)
+          fail_line(src_, line, "bad face corner " + mesh_text::quoted(s) + " (expected v, v/vt, v/vt/vn or v//vn)");
         part[n++] = s.substr(start, i - start);
         start = i + 1;
       }
@@ -201,6 +214,8 @@ class ObjReader {
 
 }  // namespace
 
-TriMesh read_obj(const Source& src) { return ObjReader(src).read(); }
+TriMesh read_obj(const Source& src) {
+  return ObjReader(src).read();
+}
 
 }  // namespace phongcl

@@ -107,9 +107,6 @@ class OffTokens {
   std::size_t line_ = 0, col_ = 0, last_line_ = 0;
 };
 
-
-
-
 class OffReader {
  public:
   explicit OffReader(const Source& src) : src_(src), tokens_(src.bytes) {}
@@ -163,7 +160,8 @@ class OffReader {
     long long c[2] = {0, 0};
     for (int i = 0; i < 2; ++i) {
       if (!parse_integer(counts[i].text, c[i]) || c[i] < 0 || c[i] > std::numeric_limits<std::int32_t>::max())
-        fail_tok(counts[i], std::string("bad ") + (i == 0 ? "vertex" : "face") + " count " + mesh_text::quoted(counts[i].text));
+        fail_tok(counts[i],
+                 std::string("bad ") + (i == 0 ? "vertex" : "face") + " count " + mesh_text::quoted(counts[i].text));
     }
     long long edges = 0;
     if (counts.size() == 3 && !parse_integer(counts[2].text, edges))
@@ -184,7 +182,8 @@ class OffReader {
     double v = 0.0;
     if (!parse_double(t.text, v))
       fail_tok(t, std::string("bad ") + what + " " + mesh_text::quoted(t.text) + " (not a finite number)");
-    if (std::fabs(v) > FLT_MAX) fail_tok(t, std::string(what) + " " + mesh_text::quoted(t.text) + " out of float range");
+    if (std::fabs(v) > FLT_MAX)
+      fail_tok(t, std::string(what) + " " + mesh_text::quoted(t.text) + " out of float range");
     return static_cast<double>(static_cast<float>(v));
   }
 
@@ -221,16 +220,16 @@ class OffReader {
       if (colors_) {
         if (left != 3 && left != 4)
           fail_line(src_, line,
-                  "expected a colour 'r g b' or 'r g b a', found " + std::to_string(left) + " value(s)" + ctx);
+                    "expected a colour 'r g b' or 'r g b a', found " + std::to_string(left) + " value(s)" + ctx);
         // Integer colours are bytes (0..255, divided by 255); a colour written with any non-integer component is a
         // float colour, used as it is (rounded to float as OpenMesh stores it). Alpha is checked, then ignored.
         bool integer = true;
         for (std::size_t k = 0; k < left; ++k) integer = integer && is_integer_literal(rest[at + k].text);
         const int kind = integer ? 1 : 2;
         if (colour_kind != 0 && kind != colour_kind)
-          fail_line(src_, line, std::string("mixes ") + (integer ? "an integer" : "a float") + " colour with the " +
-                                   (integer ? "float" : "integer") + " colours of line " +
-                                   std::to_string(colour_kind_line) + ctx);
+          fail_line(src_, line,
+                    std::string("mixes ") + (integer ? "an integer" : "a float") + " colour with the " +
+                        (integer ? "float" : "integer") + " colours of line " + std::to_string(colour_kind_line) + ctx);
         if (colour_kind == 0) colour_kind = kind, colour_kind_line = line;
         glm::dvec3 c;
         for (std::size_t k = 0; k < left; ++k) {
@@ -239,7 +238,8 @@ class OffReader {
           if (integer) {
             long long b = 0;
             parse_integer(t.text, b);
-            if (b < 0 || b > 255) fail_tok(t, "integer colour component " + mesh_text::quoted(t.text) + " outside 0..255" + ctx);
+            if (b < 0 || b > 255)
+              fail_tok(t, "integer colour component " + mesh_text::quoted(t.text) + " outside 0..255" + ctx);
             v = static_cast<double>(b) / 255.0;
           } else {
             v = coordinate(t, "colour component");

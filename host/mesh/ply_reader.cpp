@@ -49,23 +49,46 @@ Type type_of(std::string_view s) {
 }
 std::size_t size_of(Type t) {
   switch (t) {
-    case Type::i8: case Type::u8: return 1;
-    case Type::i16: case Type::u16: return 2;
-    case Type::i32: case Type::u32: case Type::f32: return 4;
-    case Type::f64: return 8;
-    case Type::none: break;
+    case Type::i8:
+    case Type::u8:
+      return 1;
+    case Type::i16:
+    case Type::u16:
+      return 2;
+    case Type::i32:
+    case Type::u32:
+    case Type::f32:
+      return 4;
+    case Type::f64:
+      return 8;
+    case Type::none:
+      break;
   }
   return 0;
 }
-bool is_float(Type t) { return t == Type::f32 || t == Type::f64; }
+bool is_float(Type t) {
+  return t == Type::f32 || t == Type::f64;
+}
 void range_of(Type t, long long& lo, long long& hi) {
   switch (t) {
-    case Type::i8: lo = INT8_MIN, hi = INT8_MAX; return;
-    case Type::u8: lo = 0, hi = UINT8_MAX; return;
-    case Type::i16: lo = INT16_MIN, hi = INT16_MAX; return;
-    case Type::u16: lo = 0, hi = UINT16_MAX; return;
-    case Type::i32: lo = INT32_MIN, hi = INT32_MAX; return;
-    default: lo = 0, hi = UINT32_MAX; return;
+    case Type::i8:
+      lo = INT8_MIN, hi = INT8_MAX;
+      return;
+    case Type::u8:
+      lo = 0, hi = UINT8_MAX;
+      return;
+    case Type::i16:
+      lo = INT16_MIN, hi = INT16_MAX;
+      return;
+    case Type::u16:
+      lo = 0, hi = UINT16_MAX;
+      return;
+    case Type::i32:
+      lo = INT32_MIN, hi = INT32_MAX;
+      return;
+    default:
+      lo = 0, hi = UINT32_MAX;
+      return;
   }
 }
 
@@ -99,8 +122,10 @@ class PlyReader {
 
   TriMesh read() {
     read_header();
-    if (binary_) read_binary_body();
-    else read_ascii_body();
+    if (binary_)
+      read_binary_body();
+    else
+      read_ascii_body();
     if (mesh_.triangles.empty()) fail(src_, "the mesh has no face");
     return std::move(mesh_);
   }
@@ -123,10 +148,14 @@ class PlyReader {
         if (format) fail_line(src_, ln, "a second format line");
         if (t.size() != 3 || t[2] != "1.0")
           fail_line(src_, ln, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-        if (t[1] == "ascii") binary_ = false;
-        else if (t[1] == "binary_little_endian") binary_ = true, big_endian_ = false;
-        else if (t[1] == "binary_big_endian") binary_ = true, big_endian_ = true;
-        else fail_line(src_, ln, "unknown PLY format " + mesh_text::quoted(t[1]));
+        if (t[1] == "ascii")
+          binary_ = false;
+        else if (t[1] == "binary_little_endian")
+          binary_ = true, big_endian_ = false;
+        else if (t[1] == "binary_big_endian")
+          binary_ = true, big_endian_ = true;
+        else
+          fail_line(src_, ln, "unknown PLY format " + mesh_text::quoted(t[1]));
         format = true;
       } else if (k == "element") {
         if (!format) fail_line(src_, ln, "an element before the format line");
@@ -176,22 +205,31 @@ class PlyReader {
       fail_line(src_, ln, "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
     }
     for (const Property& o : e.props)
-      if (o.name == p.name) fail_line(src_, ln, "a second property " + mesh_text::quoted(p.name) + " in element " + e.name);
+      if (o.name == p.name)
+        fail_line(src_, ln, "a second property " + mesh_text::quoted(p.name) + " in element " + e.name);
     if (e.name == "vertex") {
-      static const std::pair<const char*, Role> roles[] = {
-          {"x", Role::x},           {"y", Role::y},           {"z", Role::z},         {"nx", Role::nx},
-          {"ny", Role::ny},         {"nz", Role::nz},         {"red", Role::red},     {"green", Role::green},
-          {"blue", Role::blue},     {"diffuse_red", Role::red}, {"diffuse_green", Role::green},
-          {"diffuse_blue", Role::blue}, {"alpha", Role::alpha}};
+      static const std::pair<const char*, Role> roles[] = {{"x", Role::x},
+                                                           {"y", Role::y},
+                                                           {"z", Role::z},
+                                                           {"nx", Role::nx},
+                                                           {"ny", Role::ny},
+                                                           {"nz", Role::nz},
+                                                           {"red", Role::red},
+                                                           {"green", Role::green},
+                                                           {"blue", Role::blue},
+                                                           {"diffuse_red", Role::red},
+                                                           {"diffuse_green", Role::green},
+                                                           {"diffuse_blue", Role::blue},
+                                                           {"alpha", Role::alpha}};
       for (const auto& [name, role] : roles)
         if (p.name == name) p.role = role;
-      if (p.role != Role::other && p.list) fail_line(src_, ln, "vertex property " + mesh_text::quoted(p.name) + " is a list");
+      if (p.role != Role::other && p.list)
+        fail_line(src_, ln, "vertex property " + mesh_text::quoted(p.name) + " is a list");
       for (const Property& o : e.props)
         if (p.role != Role::other && o.role == p.role)
           fail_line(src_, ln, "vertex property " + mesh_text::quoted(p.name) + " repeats " + mesh_text::quoted(o.name));
     } else if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index")) {
-      if (!p.list || is_float(p.type))
-        fail_line(src_, ln, "face property " + p.name + " must be a list of integers");
+      if (!p.list || is_float(p.type)) fail_line(src_, ln, "face property " + p.name + " must be a list of integers");
       for (const Property& o : e.props)
         if (o.role == Role::indices) fail_line(src_, ln, "a second face index list");
       p.role = Role::indices;
@@ -241,18 +279,28 @@ class PlyReader {
   // Stores value v of property p of element e's instance i: position, normal, colour, or a face index.
   void store(const Element& /*e*/, const Property& p, const Value& v, std::size_t where, const std::string& ctx) {
     switch (p.role) {
-      case Role::x: case Role::y: case Role::z: case Role::nx: case Role::ny: case Role::nz: {
+      case Role::x:
+      case Role::y:
+      case Role::z:
+      case Role::nx:
+      case Role::ny:
+      case Role::nz: {
         // OpenMesh 9 stores coordinates and normals as floats: a binary double is cast, an ASCII number was parsed
         // straight to float (parse_ascii); a value beyond float range is an error, not an infinity.
-        if (!std::isfinite(v.d) || std::fabs(v.d) > FLT_MAX)
-          fail_at(where, p.name + " is not a finite float" + ctx);
+        if (!std::isfinite(v.d) || std::fabs(v.d) > FLT_MAX) fail_at(where, p.name + " is not a finite float" + ctx);
         const double f = static_cast<double>(static_cast<float>(v.d));
-        const int axis = (p.role == Role::x || p.role == Role::nx) ? 0 : (p.role == Role::y || p.role == Role::ny) ? 1 : 2;
-        if (p.role <= Role::z) vertex_p_[axis] = f;
-        else vertex_n_[axis] = f;
+        const int axis = (p.role == Role::x || p.role == Role::nx)   ? 0
+                         : (p.role == Role::y || p.role == Role::ny) ? 1
+                                                                     : 2;
+        if (p.role <= Role::z)
+          vertex_p_[axis] = f;
+        else
+          vertex_n_[axis] = f;
         return;
       }
-      case Role::red: case Role::green: case Role::blue: {
+      case Role::red:
+      case Role::green:
+      case Role::blue: {
         int byte = 0;
         if (is_float(p.type)) {
           const float c = static_cast<float>(v.d);
@@ -265,7 +313,8 @@ class PlyReader {
         vertex_c_[p.role == Role::red ? 0 : p.role == Role::green ? 1 : 2] = static_cast<double>(byte) / 255.0;
         return;
       }
-      default: return;  // alpha and other properties: read (checked as numbers) and ignored
+      default:
+        return;  // alpha and other properties: read (checked as numbers) and ignored
     }
   }
 
@@ -331,9 +380,9 @@ class PlyReader {
       const Element& el = elements_[e];
       const std::size_t left = src_.bytes.size() - body_ - lines.offset() + 1;
       if (!fits(el.count, 2 * el.props.size(), left))
-        fail_line(src_, el.line, "the header announces " + std::to_string(el.count) + " " + el.name +
-                                     " elements, more than the " + std::to_string(left - 1) +
-                                     " bytes after the header can hold");
+        fail_line(src_, el.line,
+                  "the header announces " + std::to_string(el.count) + " " + el.name + " elements, more than the " +
+                      std::to_string(left - 1) + " bytes after the header can hold");
       reserve(e);
       for (std::uint64_t i = 0; i < el.count; ++i) {
         const std::string ctx = context(el, i);
@@ -343,14 +392,15 @@ class PlyReader {
           if (!t->empty()) break;
         }
         if (t == nullptr || t->empty())
-          fail_line(src_, lines.number(), "the file ends early: expected " + el.name + " " + std::to_string(i) +
-                                              " of the " + std::to_string(el.count) + " the header declares");
+          fail_line(src_, lines.number(),
+                    "the file ends early: expected " + el.name + " " + std::to_string(i) + " of the " +
+                        std::to_string(el.count) + " the header declares");
         const std::size_t ln = lines.number();
         std::size_t k = 0;
         const auto take = [&](const Property& p) {
           if (k >= t->size())
-            fail_line(src_, ln, "too few values: expected " + p.name + " after " + std::to_string(k) +
-                                    " value(s)" + ctx);
+            fail_line(src_, ln,
+                      "too few values: expected " + p.name + " after " + std::to_string(k) + " value(s)" + ctx);
           return (*t)[k++];
         };
         begin_instance();
@@ -361,31 +411,33 @@ class PlyReader {
           }
           const Value n = parse_ascii(take(p), p.count_type, p, ln, ctx);
           if (n.d < 0) fail_line(src_, ln, "negative list length for " + p.name + ctx);
-          if (n.d > static_cast<double>(t->size())) fail_line(src_, ln, "list " + p.name + " longer than its line" + ctx);
+          if (n.d > static_cast<double>(t->size()))
+            fail_line(src_, ln, "list " + p.name + " longer than its line" + ctx);
           for (long long j = 0; j < static_cast<long long>(n.d); ++j) {
             const Value v = parse_ascii(take(p), p.type, p, ln, ctx);
             if (p.role == Role::indices) face_index(v, ln, ctx);
           }
         }
         if (k != t->size())
-          fail_line(src_, ln, "expected " + std::to_string(k) + " value(s), found " + std::to_string(t->size()) +
-                                  ": " + mesh_text::quoted((*t)[k]) + " is one too many" + ctx);
+          fail_line(src_, ln,
+                    "expected " + std::to_string(k) + " value(s), found " + std::to_string(t->size()) + ": " +
+                        mesh_text::quoted((*t)[k]) + " is one too many" + ctx);
         end_instance(e);
       }
     }
     while (lines.next())
       if (!lines.tokens().empty())
-        fail_line(src_, lines.number(), mesh_text::quoted(lines.tokens()[0]) +
-                                            " after the last element the header declares (trailing garbage, or "
-                                            "counts that disagree with the body)");
+        fail_line(src_, lines.number(),
+                  mesh_text::quoted(lines.tokens()[0]) +
+                      " after the last element the header declares (trailing garbage, or "
+                      "counts that disagree with the body)");
   }
 
   // ---- binary ------------------------------------------------------------------------------------------------------
 
   Value read_binary(Type t, std::size_t& pos, const Element& el, const Property& p, const std::string& ctx) const {
     const std::size_t n = size_of(t);
-    if (pos + n > src_.bytes.size())
-      fail_byte(src_, pos, "the file ends early: inside " + p.name + ctx);
+    if (pos + n > src_.bytes.size()) fail_byte(src_, pos, "the file ends early: inside " + p.name + ctx);
     unsigned char b[8];
     std::memcpy(b, src_.bytes.data() + pos, n);
     if (big_endian_) {
@@ -396,15 +448,56 @@ class PlyReader {
     Value v;
     v.integer = !is_float(t);
     switch (t) {
-      case Type::i8: { std::int8_t x; std::memcpy(&x, b, 1); v.d = x; break; }
-      case Type::u8: { std::uint8_t x; std::memcpy(&x, b, 1); v.d = x; break; }
-      case Type::i16: { std::int16_t x; std::memcpy(&x, b, 2); v.d = x; break; }
-      case Type::u16: { std::uint16_t x; std::memcpy(&x, b, 2); v.d = x; break; }
-      case Type::i32: { std::int32_t x; std::memcpy(&x, b, 4); v.d = x; break; }
-      case Type::u32: { std::uint32_t x; std::memcpy(&x, b, 4); v.d = x; break; }
-      case Type::f32: { float x; std::memcpy(&x, b, 4); v.d = x; break; }
-      case Type::f64: { double x; std::memcpy(&x, b, 8); v.d = x; break; }
-      case Type::none: break;
+      case Type::i8: {
+        std::int8_t x;
+        std::memcpy(&x, b, 1);
+        v.d = x;
+        break;
+      }
+      case Type::u8: {
+        std::uint8_t x;
+        std::memcpy(&x, b, 1);
+        v.d = x;
+        break;
+      }
+      case Type::i16: {
+        std::int16_t x;
+        std::memcpy(&x, b, 2);
+        v.d = x;
+        break;
+      }
+      case Type::u16: {
+        std::uint16_t x;
+        std::memcpy(&x, b, 2);
+        v.d = x;
+        break;
+      }
+      case Type::i32: {
+        std::int32_t x;
+        std::memcpy(&x, b, 4);
+        v.d = x;
+        break;
+      }
+      case Type::u32: {
+        std::uint32_t x;
+        std::memcpy(&x, b, 4);
+        v.d = x;
+        break;
+      }
+      case Type::f32: {
+        float x;
+        std::memcpy(&x, b, 4);
+        v.d = x;
+        break;
+      }
+      case Type::f64: {
+        double x;
+        std::memcpy(&x, b, 8);
+        v.d = x;
+        break;
+      }
+      case Type::none:
+        break;
     }
     return v;
   }
@@ -416,10 +509,10 @@ class PlyReader {
       std::uint64_t min_bytes = 0;
       for (const Property& p : el.props) min_bytes += p.list ? size_of(p.count_type) : size_of(p.type);
       if (!fits(el.count, min_bytes, src_.bytes.size() - pos))
-        fail_byte(src_, pos, "the header (line " + std::to_string(el.line) + ") announces " +
-                                 std::to_string(el.count) + " " + el.name + " elements of at least " +
-                                 std::to_string(min_bytes) + " bytes, more than the " +
-                                 std::to_string(src_.bytes.size() - pos) + " bytes left");
+        fail_byte(src_, pos,
+                  "the header (line " + std::to_string(el.line) + ") announces " + std::to_string(el.count) + " " +
+                      el.name + " elements of at least " + std::to_string(min_bytes) + " bytes, more than the " +
+                      std::to_string(src_.bytes.size() - pos) + " bytes left");
       reserve(e);
       for (std::uint64_t i = 0; i < el.count; ++i) {
         const std::string ctx = context(el, i);
@@ -433,8 +526,9 @@ class PlyReader {
           const Value n = read_binary(p.count_type, pos, el, p, ctx);
           if (n.d < 0) fail_byte(src_, at, "negative list length for " + p.name + ctx);
           if (!fits(static_cast<std::uint64_t>(n.d), size_of(p.type), src_.bytes.size() - pos))
-            fail_byte(src_, at, "list " + p.name + " of " + std::to_string(static_cast<long long>(n.d)) +
-                                    " values runs past the end of the file" + ctx);
+            fail_byte(src_, at,
+                      "list " + p.name + " of " + std::to_string(static_cast<long long>(n.d)) +
+                          " values runs past the end of the file" + ctx);
           for (long long j = 0; j < static_cast<long long>(n.d); ++j) {
             const std::size_t vat = pos;
             const Value v = read_binary(p.type, pos, el, p, ctx);
@@ -445,9 +539,10 @@ class PlyReader {
       }
     }
     if (pos != src_.bytes.size())
-      fail_byte(src_, pos, std::to_string(src_.bytes.size() - pos) +
-                               " byte(s) after the last element the header declares (trailing garbage, or counts "
-                               "that disagree with the body)");
+      fail_byte(src_, pos,
+                std::to_string(src_.bytes.size() - pos) +
+                    " byte(s) after the last element the header declares (trailing garbage, or counts "
+                    "that disagree with the body)");
   }
 
   const Source& src_;
@@ -462,6 +557,8 @@ class PlyReader {
 
 }  // namespace
 
-TriMesh read_ply(const Source& src) { return PlyReader(src).read(); }
+TriMesh read_ply(const Source& src) {
+  return PlyReader(src).read();
+}
 
 }  // namespace phongcl

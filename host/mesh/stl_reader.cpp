@@ -118,7 +118,8 @@ class AsciiStl {
           words_.skip_line();
           break;
         }
-        if (!iequal(k, "facet")) fail_line(src_, words_.line(), "expected 'facet' or 'endsolid', found " + mesh_text::quoted(k));
+        if (!iequal(k, "facet"))
+          fail_line(src_, words_.line(), "expected 'facet' or 'endsolid', found " + mesh_text::quoted(k));
         keyword("normal");
         for (int a = 0; a < 3; ++a) (void)number("a facet normal component");
         keyword("outer");
@@ -144,7 +145,8 @@ class AsciiStl {
   }
   void keyword(const char* k) {
     const std::string_view w = need(std::string("'") + k + "'");
-    if (!iequal(w, k)) fail_line(src_, words_.line(), std::string("expected '") + k + "', found " + mesh_text::quoted(w));
+    if (!iequal(w, k))
+      fail_line(src_, words_.line(), std::string("expected '") + k + "', found " + mesh_text::quoted(w));
   }
   float number(const char* what) {
     const std::string_view w = need(what);
@@ -185,8 +187,9 @@ void read_binary(const Source& src, TriMesh& mesh) {
         const std::size_t off = at + 12 + 12 * k + 4 * a;
         v[k][a] = lefloat(b.data() + off);
         if (!std::isfinite(v[k][a]))
-          fail_byte(src, off, "triangle " + std::to_string(t) + " of " + std::to_string(n) +
-                                  ": a vertex coordinate is not a finite float");
+          fail_byte(src, off,
+                    "triangle " + std::to_string(t) + " of " + std::to_string(n) +
+                        ": a vertex coordinate is not a finite float");
       }
     merge.triangle(v);
   }
@@ -218,9 +221,10 @@ TriMesh read_stl(const Source& src) {
     read_binary(src, mesh);
   } else if (b.size() >= 84) {
     const std::uint64_t n = le32(b.data() + 80);
-    fail_byte(src, 80, "binary STL: the header announces " + std::to_string(n) + " triangles (" +
-                           std::to_string(84 + 50 * n) + " bytes) but the file has " + std::to_string(b.size()) +
-                           " bytes (truncated, trailing garbage, or not an STL file)");
+    fail_byte(src, 80,
+              "binary STL: the header announces " + std::to_string(n) + " triangles (" + std::to_string(84 + 50 * n) +
+                  " bytes) but the file has " + std::to_string(b.size()) +
+                  " bytes (truncated, trailing garbage, or not an STL file)");
   } else {
     fail(src, "not an STL file: shorter than a binary STL header (84 bytes) and not ASCII 'solid ...'");
   }
