@@ -11,6 +11,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PHONGCL_BUILD_TESTS "Build the GoogleTest suite" ON)
+# libFuzzer targets for the scene and mesh readers (fuzz/): clang++ only, in a build folder of their own.
+option(PHONGCL_FUZZ "Build the libFuzzer targets in fuzz/ (needs CMAKE_CXX_COMPILER=clang++)" OFF)
 
 find_package(OpenCL REQUIRED)
 find_package(glm REQUIRED)
@@ -85,4 +87,8 @@ if(PHONGCL_BUILD_TESTS)
   add_dependencies(phongcl_tests phongcl)
   include(GoogleTest)
   gtest_discover_tests(phongcl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endif()
+
+if(PHONGCL_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,5 +1,5 @@
-// phongcl CLI: subcommands render, devices, normals, bench, sweep; help and --version. Parses arguments, calls the library, and is the one place
-// that catches errors and maps them to exit codes (core/error.h).
+// phongcl CLI: subcommands render, devices, normals, bench, sweep; help and --version. Parses arguments, calls the
+// library, and is the one place that catches errors and maps them to exit codes (core/error.h).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>

@@ -258,7 +258,8 @@ TEST_F(Cli, MalformedObjAndStlAreBadInputWithLineOrByte) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(&tri[12], &nan, 4);
   std::ofstream(dir_ / "meshes" / "nan.stl", std::ios::binary) << stl + tri;
-  for (const auto& [mesh, where] : {std::pair<std::string, std::string>{"zero.obj", "line 4"}, {"nan.stl", "byte 96"}}) {
+  using Case = std::pair<std::string, std::string>;  // the mesh file, where its message says it is wrong
+  for (const auto& [mesh, where] : {Case{"zero.obj", "line 4"}, Case{"nan.stl", "byte 96"}}) {
     const auto f = write("bad.json", scene(R"({"mesh": "meshes/)" + mesh + R"(", "material": "m"})"));
     const CliRun r = run(render_args(f));
     EXPECT_EQ(r.code, 3) << r.output;
@@ -290,8 +291,8 @@ TEST_F(Cli, HelpAndVersion) {
   EXPECT_NE(h.output.find("Usage: phongcl"), std::string::npos) << h.output;
   const CliRun v = run("--version");
   EXPECT_EQ(v.code, 0) << v.output;
-  EXPECT_TRUE(std::regex_search(v.output, std::regex(R"(^phongcl [0-9]+\.[0-9]+\.[0-9]+ \(commit [0-9a-f]+|unknown\))")))
-      << v.output;
+  const std::regex version(R"(^phongcl [0-9]+\.[0-9]+\.[0-9]+ \(commit ([0-9a-f]+|unknown)\)\n$)");
+  EXPECT_TRUE(std::regex_search(v.output, version)) << v.output;
 }
 
 TEST_F(Cli, FileNormalsOnAMeshWithoutNormalsNamesSceneJsonPathAndMesh) {

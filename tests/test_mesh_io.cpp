@@ -411,7 +411,8 @@ TEST(MeshIo, PlyAsciiAndBinaryOfKnownContents) {
       write_file("sq_ascii.ply", ascii),
       write_file("sq_le.ply", square_ply_header("binary_little_endian", "float") + square_ply_body(false, false)),
       write_file("sq_be.ply", square_ply_header("binary_big_endian", "float") + square_ply_body(true, false)),
-      write_file("sq_le_double.ply", square_ply_header("binary_little_endian", "double") + square_ply_body(false, true)),
+      write_file("sq_le_double.ply",
+                 square_ply_header("binary_little_endian", "double") + square_ply_body(false, true)),
       write_file("sq_be_double.ply", square_ply_header("binary_big_endian", "double") + square_ply_body(true, true))};
   for (const auto& f : files) {
     SCOPED_TRACE(f.string());
@@ -579,8 +580,8 @@ TEST(MeshIoMalformed, PlyHeaderAnnouncesMoreThanTheFileHolds) {
                            "property float y\nproperty float z\nend_header\n";
   expect_error_at(write_file("huge_le.ply", huge + std::string(24, '\0')), "announces 2000000000 vertex elements",
                   "byte " + std::to_string(huge.size()));
-  const std::string huge_ascii = "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
-                                 "property float z\nend_header\n0 0 0\n";
+  const std::string huge_ascii = "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\n"
+                                 "property float y\nproperty float z\nend_header\n0 0 0\n";
   expect_error(write_file("huge.ply", huge_ascii), "announces 2000000000 vertex elements", 3);
 }
 
