@@ -11,6 +11,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PHONGCL_BUILD_TESTS "Build the GoogleTest suite" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer for everything built here (.ci/sanitize: build-asan, host tests).
+option(PHONGCL_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(PHONGCL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # libFuzzer targets for the scene and mesh readers (fuzz/): clang++ only, in a build folder of their own.
 option(PHONGCL_FUZZ "Build the libFuzzer targets in fuzz/ (needs CMAKE_CXX_COMPILER=clang++)" OFF)
 
@@ -87,6 +93,29 @@ if(PHONGCL_BUILD_TESTS)
   add_dependencies(phongcl_tests phongcl)
   include(GoogleTest)
   gtest_discover_tests(phongcl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endif()
+
+# The sanitizer job's test binary (.ci/sanitize): the host tests alone, linked against the core without the modules
+# that need an OpenCL device (cl, render, bench, the normals command that renders through them, Embree's builder),
+# so that the ASan build compiles only what those tests use.
+if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
+  set(_host_sources ${PHONGCL_CORE_SOURCES})
+  list(FILTER _host_sources EXCLUDE REGEX "/host/(cl|render|bench)/")
+  list(FILTER _host_sources EXCLUDE REGEX "/(normals/normals_command|bvh/embree_builder)\\.cpp$")
+  add_library(phongcl_host STATIC ${_host_sources} ${CMAKE_BINARY_DIR}/generated/version.cpp)
+  target_include_directories(phongcl_host PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(phongcl_host PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL _USE_MATH_DEFINES
+                             PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(phongcl_host PUBLIC -Wall -Wextra -fno-math-errno)
+  target_link_libraries(phongcl_host PUBLIC glm::glm OpenMeshCore OpenMeshTools OpenImageIO::OpenImageIO
+                        nlohmann_json::nlohmann_json Threads::Threads)
+  set(_host_tests ${PHONGCL_TEST_SOURCES})
+  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_device_[a-z_]+|test_geometry|device_support)\\.cpp$")
+  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli|test_conformance)\\.cpp$")
+  add_executable(phongcl_host_tests ${_host_tests})
+  target_link_libraries(phongcl_host_tests PRIVATE phongcl_host GTest::gtest GTest::gtest_main)
+  target_compile_definitions(phongcl_host_tests PRIVATE
+    PHONGCL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 endif()
 
 if(PHONGCL_FUZZ)
