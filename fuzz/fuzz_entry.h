@@ -28,7 +28,7 @@ inline bool read_one(std::string_view target, std::string_view bytes) {
     else if (target == "stl")
       (void)read_stl(src);
     else if (target == "off")
-      (void)read_ascii_off(src);  // binary OFF (nullopt) is OpenMesh's, read from files only
+      (void)read_off(src);
     return true;
   } catch (const InputError&) {
     return false;

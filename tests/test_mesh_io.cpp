@@ -475,6 +475,36 @@ TEST(MeshIo, ObjNegativeIndicesRepeatedCornersAndIgnoredStatements) {
   EXPECT_EQ(read_mesh_openmesh(f).triangles, m.triangles);
 }
 
+// Geomview's binary OFF (big-endian): the square with normals and RGBA float colours, a quad face with a colour
+// of 3 components and a triangle without.
+std::string binary_off(std::int32_t announced_faces = 2, std::int32_t last_index = 2) {
+  Bytes b;
+  b.big = true;
+  b.data = "# binary\nCNOFF BINARY\n";
+  b.put<std::int32_t>(4).put<std::int32_t>(announced_faces).put<std::int32_t>(0);
+  const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.1f}};
+  for (const auto& v : p) {
+    for (const float x : v) b.put(x);
+    b.put(0.0f).put(0.0f).put(1.0f);                 // normal
+    b.put(0.25f).put(0.5f).put(v[0]).put(1.0f);      // colour r g b a
+  }
+  b.put<std::int32_t>(3).put<std::int32_t>(0).put<std::int32_t>(1).put<std::int32_t>(2);
+  b.put<std::int32_t>(3).put(0.5f).put(0.5f).put(0.5f);
+  b.put<std::int32_t>(3).put<std::int32_t>(1).put<std::int32_t>(3).put<std::int32_t>(last_index);
+  b.put<std::int32_t>(0);
+  return b.data;
+}
+
+TEST(MeshIo, BinaryOffOfKnownContents) {
+  // OpenMesh 9 reads binary OFF little-endian without the face colour count: it finds no face in such a file.
+  const TriMesh m = load_mesh(write_file("square_bin.off", binary_off()));
+  EXPECT_EQ(m.positions, (std::vector<glm::dvec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, double(0.1f)}}));
+  EXPECT_EQ(m.triangles, (std::vector<Tri>{{0, 1, 2}, {1, 3, 2}}));
+  EXPECT_EQ(m.normals, std::vector<glm::dvec3>(4, glm::dvec3(0, 0, 1)));
+  ASSERT_EQ(m.colors.size(), 4u);
+  EXPECT_EQ(m.colors[1], glm::dvec3(0.25, 0.5, 1.0));
+}
+
 // ---- malformed files: each class is an InputError naming the file and the line or byte -------------------------
 
 const char* tri_obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
@@ -637,6 +667,23 @@ TEST(MeshIoMalformed, StlBinaryNonFiniteAndSizeMismatch) {
   expect_error(write_file("tiny.stl", "abc"), "not an STL file");
 }
 
+TEST(MeshIoMalformed, BinaryOff) {
+  const std::string good = binary_off();
+  const std::size_t body = std::string("# binary\nCNOFF BINARY\n").size();
+  // A face index past the last vertex (the second face's third index, 8 bytes before the end).
+  expect_error_at(write_file("bin_range.off", binary_off(2, 4)), "vertex index 4 out of range",
+                  "byte " + std::to_string(good.size() - 8));
+  // Truncated inside the last face; one face more than announced; more than the file holds; a NaN coordinate.
+  expect_error_at(write_file("bin_trunc.off", good.substr(0, good.size() - 6)), "ends early: a face of 3 vertices",
+                  "byte " + std::to_string(good.size() - 20));
+  expect_error_at(write_file("bin_extra.off", binary_off(1)), "after the last of the 1 faces",
+                  "byte " + std::to_string(good.size() - 20));
+  expect_error_at(write_file("bin_claim.off", binary_off(100000000)), "more than the", "byte " + std::to_string(body));
+  std::string nan = good;
+  nan.replace(body + 12 + 40 + 4, 4, std::string("\x7f\xc0\x00\x00", 4));  // vertex 1's y
+  expect_error_at(write_file("bin_nan.off", nan), "not a finite float", "byte " + std::to_string(body + 12 + 44));
+}
+
 TEST(MeshIoMalformed, OffCountsDisagreeWithTheBody) {
   // More faces than the header declares (CGAL's prim.off has this shape), and plain trailing garbage.
   expect_error(write_file("extra.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n"),
@@ -644,7 +691,7 @@ TEST(MeshIoMalformed, OffCountsDisagreeWithTheBody) {
   expect_error(write_file("garbage.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\ngarbage\n"), "'garbage'", 8);
 }
 
-// The same readers from bytes in memory (the fuzz targets' entry) name the given label.
+// The same readers from bytes in memory name the given label.
 TEST(MeshIoMalformed, ParseMeshFromBytesNamesItsLabel) {
   try {
     (void)parse_mesh("v 0 0 0\nf 1 1 2\n", "obj", "in-memory.obj");
@@ -652,7 +699,6 @@ TEST(MeshIoMalformed, ParseMeshFromBytesNamesItsLabel) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("in-memory.obj: line 2: ", 0), 0u) << e.what();
   }
-  EXPECT_FALSE(parse_mesh("OFF BINARY\n", "off", "b.off").has_value());  // binary OFF: load_mesh() only
   EXPECT_THROW((void)parse_mesh("", "xyz", "m.xyz"), InputError);
 }
 

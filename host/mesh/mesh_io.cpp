@@ -3,9 +3,9 @@
 // float colours as they are, alpha ignored; a mesh with no face is an error).
 //
 // load_mesh() reads the file and hands its bytes to phongcl's strict reader for the format (mesh/mesh_readers.h:
-// OBJ, ASCII OFF, PLY, STL; each rejects malformed input naming the line or byte). Binary OFF alone is still read
-// by OpenMesh 9 (read_mesh_openmesh below, the plain OpenMesh path the tests compare the strict readers with:
-// OpenMesh::IO::read_mesh into a PolyMesh with double points, so that polygons keep their vertex order).
+// OBJ, OFF, PLY, STL; each rejects malformed input naming the line or byte). read_mesh_openmesh below is the plain
+// OpenMesh 9 path the readers replaced, kept for the tests that compare them (OpenMesh::IO::read_mesh into a
+// PolyMesh with double points, so that polygons keep their vertex order).
 #include "mesh/mesh_io.h"
 
 #include <algorithm>
@@ -15,7 +15,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -180,22 +179,19 @@ std::string format_of(const fs::path& file) {
 
 }  // namespace
 
-std::optional<TriMesh> parse_mesh(std::string_view bytes, const std::string& format, const fs::path& name) {
+TriMesh parse_mesh(std::string_view bytes, const std::string& format, const fs::path& name) {
   const mesh_text::Source src{bytes, name};
   if (format == "obj") return read_obj(src);
   if (format == "ply") return read_ply(src);
   if (format == "stl") return read_stl(src);
-  if (format == "off") return read_ascii_off(src);  // std::nullopt: binary OFF
+  if (format == "off") return read_off(src);
   fail(name, "unsupported mesh format '" + format + "' (obj, off, ply or stl)");
 }
 
 TriMesh load_mesh(const fs::path& file) {
   check_readable(file);
   const std::string format = format_of(file);
-  const std::string bytes = read_whole_file(file);
-  if (std::optional<TriMesh> mesh = parse_mesh(bytes, format, file)) return std::move(*mesh);
-  // Binary OFF: OpenMesh reads it (its counts are binary; nothing to cross-check here).
-  return read_mesh_openmesh(file);
+  return parse_mesh(read_whole_file(file), format, file);
 }
 
 }  // namespace phongcl

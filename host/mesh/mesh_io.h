@@ -4,7 +4,6 @@
 // file and the line or byte offset. OpenMesh types stay inside mesh/.
 #pragma once
 #include <filesystem>
-#include <optional>
 #include <string>
 #include <string_view>
 
@@ -14,9 +13,8 @@ namespace phongcl {
 
 TriMesh load_mesh(const std::filesystem::path& file);
 
-// The same readers on bytes in memory (the fuzz targets, tests): format is "obj", "off", "ply" or "stl"; name is
-// what messages call the file. std::nullopt for binary OFF, which only load_mesh() reads (through OpenMesh).
-std::optional<TriMesh> parse_mesh(std::string_view bytes, const std::string& format,
-                                  const std::filesystem::path& name);
+// The same readers on bytes in memory (tests): format is "obj", "off", "ply" or "stl"; name is what messages call
+// the file.
+TriMesh parse_mesh(std::string_view bytes, const std::string& format, const std::filesystem::path& name);
 
 }  // namespace phongcl

@@ -3,15 +3,12 @@
 // and gives the same TriMesh OpenMesh 9 gave for every well-formed file of data/ (tests/test_mesh_io.cpp).
 // load_mesh() and parse_mesh() (mesh/mesh_io.h) choose among them by extension.
 #pragma once
-#include <optional>
-
 #include "mesh/mesh_text.h"
 #include "mesh/tri_mesh.h"
 
 namespace phongcl {
 
-// ASCII OFF; std::nullopt for binary OFF ("OFF BINARY"), which OpenMesh reads from the file.
-std::optional<TriMesh> read_ascii_off(const mesh_text::Source& src);
+TriMesh read_off(const mesh_text::Source& src);  // ASCII and binary (Geomview's big-endian "OFF BINARY")
 TriMesh read_obj(const mesh_text::Source& src);
 TriMesh read_ply(const mesh_text::Source& src);  // ASCII, binary little- and big-endian
 TriMesh read_stl(const mesh_text::Source& src);  // ASCII and binary

@@ -1,6 +1,6 @@
-// phongcl's strict reader for ASCII OFF (SCENE_FORMAT.md "Objects": [ST][C][N]OFF with integer or float vertex
-// colours and vertex normals; polygons fan-triangulated from their first vertex). Binary OFF ("OFF BINARY") is
-// left to OpenMesh (mesh_io.cpp). Written because OpenMesh 9's OFF reader, measured on this machine (DESIGN.md
+// phongcl's strict reader for OFF (SCENE_FORMAT.md "Objects": [ST][C][N]OFF with integer or float vertex colours
+// and vertex normals; polygons fan-triangulated from their first vertex), ASCII and binary ("OFF BINARY", Geomview's
+// big-endian layout, below). Written because OpenMesh 9's OFF reader, measured on this machine (DESIGN.md
 // "Platform facts" and the CGAL data set):
 //   - returns true with phantom faces for a truncated file and true with zero faces after a bad number, and names
 //     no line;
@@ -8,7 +8,9 @@
 //     mesh_with_colors.off, fail to load; cube_poly.off and prim.off (a "# facets" line) load with zero faces;
 //   - decides "float colour" from a '.' in the first colour component only and counts components by single
 //     spaces, so "0 0 0.5" reads as the integer colour (0, 0, 0) and "1  0 0" as four components;
-//   - ignores the header's C/N flags when reading from a stream, so it cannot be handed a cleaned-up copy.
+//   - ignores the header's C/N flags when reading from a stream, so it cannot be handed a cleaned-up copy;
+//   - reads binary OFF little-endian and without the per-face colour count, so a Geomview (big-endian) file has no
+//     face and a little-endian one with the count is misread from its second face on.
 // The reader keeps OpenMesh's semantics otherwise: coordinates are rounded to float exactly as OpenMesh 9 stores
 // them (it parses into Vec3f), faces with fewer than three or repeated vertices are dropped as OpenMesh's importer
 // drops them, and tokens after a face's indices (face colours) are ignored. Anything after the last face the
@@ -18,8 +20,8 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -111,14 +113,15 @@ class OffReader {
  public:
   explicit OffReader(const Source& src) : src_(src), tokens_(src.bytes) {}
 
-  // Returns false when the file is binary OFF (left to OpenMesh).
-  bool read(TriMesh& mesh) {
+  void read(TriMesh& mesh) {
     read_header();
-    if (binary_) return false;
+    if (binary_) {
+      read_binary(mesh);
+      return;
+    }
     read_counts();
     read_vertices(mesh);
     read_faces(mesh);
-    return true;
   }
 
  private:
@@ -284,6 +287,102 @@ class OffReader {
                           " faces the header declares (the counts disagree with the body, or trailing garbage)");
   }
 
+  // ---- binary OFF ------------------------------------------------------------------------------------------------
+  // Geomview's binary OFF: after the "[ST][C][N]OFF BINARY" line, big-endian 32-bit values: the counts (vertices,
+  // faces, edges), then per vertex x y z [nx ny nz] [r g b a] [s t] as floats, then per face the vertex count n,
+  // n indices and a colour of k floats preceded by k (0 ... 4) as integers. Float colours are used as they are.
+
+  std::uint32_t be32(std::size_t& pos, const std::string& what) const {
+    if (pos + 4 > src_.bytes.size()) fail_byte(src_, pos, "the file ends early: expected " + what);
+    unsigned char b[4];
+    std::memcpy(b, src_.bytes.data() + pos, 4);
+    pos += 4;
+    return std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | std::uint32_t(b[3]);
+  }
+  std::int32_t be_int(std::size_t& pos, const std::string& what) const {
+    const std::uint32_t u = be32(pos, what);
+    std::int32_t i;
+    std::memcpy(&i, &u, 4);
+    return i;
+  }
+  float be_float(std::size_t& pos, const std::string& what) const {
+    const std::size_t at = pos;
+    const std::uint32_t u = be32(pos, what);
+    float f;
+    std::memcpy(&f, &u, 4);
+    if (!std::isfinite(f)) fail_byte(src_, at, what + " is not a finite float");
+    return f;
+  }
+
+  void read_binary(TriMesh& mesh) {
+    if (header_rest_.size() != 1) fail_tok(header_rest_.front(), "expected the binary data on the line after 'BINARY'");
+    const std::string_view b = src_.bytes;
+    const std::size_t newline = b.find('\n', static_cast<std::size_t>(header_rest_.front().text.data() - b.data()));
+    if (newline == std::string_view::npos) fail(src_, "binary OFF: the file ends after 'BINARY'");
+    std::size_t pos = newline + 1;
+    const std::size_t counts_at = pos;
+    const std::int32_t nv = be_int(pos, "the vertex count"), nf = be_int(pos, "the face count");
+    (void)be_int(pos, "the edge count");
+    const std::uint64_t vertex_bytes = 4 * (3 + (normals_ ? 3 : 0) + (colors_ ? 4 : 0) + (texcoords_ ? 2 : 0));
+    if (nv < 0 || nf < 0 || !fits(std::uint64_t(nv) * vertex_bytes + std::uint64_t(nf) * 8, 1, b.size() - pos))
+      fail_byte(src_, counts_at,
+                "the header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                    " faces, more than the " + std::to_string(b.size() - pos) + " bytes after it can hold");
+    mesh.positions.reserve(static_cast<std::size_t>(nv));
+    for (std::int32_t i = 0; i < nv; ++i) {
+      const std::string ctx = " of vertex " + std::to_string(i) + " of " + std::to_string(nv);
+      glm::dvec3 p, n, c;
+      for (int a = 0; a < 3; ++a) p[a] = be_float(pos, "a coordinate" + ctx);
+      mesh.positions.push_back(p);
+      if (normals_) {
+        for (int a = 0; a < 3; ++a) n[a] = be_float(pos, "a normal component" + ctx);
+        mesh.normals.push_back(n);
+      }
+      if (colors_) {
+        for (int a = 0; a < 4; ++a) {
+          const std::size_t at = pos;
+          const float v = be_float(pos, "a colour component" + ctx);
+          if (v < 0.0f) fail_byte(src_, at, "negative colour component" + ctx);
+          if (a < 3) c[a] = v;  // alpha is ignored
+        }
+        mesh.colors.push_back(c);
+      }
+      if (texcoords_) {
+        for (int a = 0; a < 2; ++a) (void)be_float(pos, "a texture coordinate" + ctx);
+      }
+    }
+    mesh.triangles.reserve(static_cast<std::size_t>(nf));
+    std::vector<std::uint32_t> face;
+    for (std::int32_t f = 0; f < nf; ++f) {
+      const std::string ctx = " (face " + std::to_string(f) + " of " + std::to_string(nf) + ")";
+      const std::size_t n_at = pos;
+      const std::int32_t n = be_int(pos, "a face's vertex count" + ctx);
+      if (n < 0) fail_byte(src_, n_at, "bad face vertex count " + std::to_string(n) + ctx);
+      if (!fits(std::uint64_t(n) + 1, 4, b.size() - pos))
+        fail_byte(src_, n_at,
+                  "the file ends early: a face of " + std::to_string(n) + " vertices runs past its end" + ctx);
+      face.clear();
+      for (std::int32_t k = 0; k < n; ++k) {
+        const std::size_t at = pos;
+        const std::int32_t idx = be_int(pos, "a vertex index" + ctx);
+        if (idx < 0 || idx >= nv)
+          fail_byte(src_, at,
+                    "vertex index " + std::to_string(idx) + " out of range (the file has " + std::to_string(nv) +
+                        " vertices)" + ctx);
+        face.push_back(static_cast<std::uint32_t>(idx));
+      }
+      const std::size_t k_at = pos;
+      const std::int32_t k = be_int(pos, "a face's colour count" + ctx);
+      if (k < 0 || k > 4) fail_byte(src_, k_at, "face colour count " + std::to_string(k) + " outside 0 ... 4" + ctx);
+      for (std::int32_t j = 0; j < k; ++j) (void)be_float(pos, "a face colour component" + ctx);
+      append_face(mesh, face);
+    }
+    if (pos != b.size())
+      fail_byte(src_, pos,
+                std::to_string(b.size() - pos) + " byte(s) after the last of the " + std::to_string(nf) +
+                    " faces the header declares (the counts disagree with the body, or trailing garbage)");
+  }
+
   const Source& src_;
   OffTokens tokens_;
   std::vector<Token> header_rest_;
@@ -293,10 +392,9 @@ class OffReader {
 
 }  // namespace
 
-std::optional<TriMesh> read_ascii_off(const Source& src) {
+TriMesh read_off(const Source& src) {
   TriMesh mesh;
-  OffReader reader(src);
-  if (!reader.read(mesh)) return std::nullopt;
+  OffReader(src).read(mesh);
   if (mesh.triangles.empty()) fail(src, "the mesh has no face");
   return mesh;
 }
