@@ -114,8 +114,10 @@ if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
   list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli|test_conformance)\\.cpp$")
   add_executable(phongcl_host_tests ${_host_tests})
   target_link_libraries(phongcl_host_tests PRIVATE phongcl_host GTest::gtest GTest::gtest_main)
-  target_compile_definitions(phongcl_host_tests PRIVATE
-    PHONGCL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  # The test suite's own folders (PHONGCL_SHARED_DIR, PHONGCL_DATA_DIR), not the phongcl binary it does not run.
+  get_target_property(_test_defs phongcl_tests COMPILE_DEFINITIONS)
+  list(FILTER _test_defs EXCLUDE REGEX "^PHONGCL_BINARY=")
+  target_compile_definitions(phongcl_host_tests PRIVATE ${_test_defs})
 endif()
 
 if(PHONGCL_FUZZ)

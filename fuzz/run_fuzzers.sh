@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (build-fuzz, clang++ -fsanitize=fuzzer,address,undefined) and runs each for SECONDS,
 # one after the other under nice, from a seed corpus: fuzz/seeds/TARGET, the inputs kept in fuzz/regressions/TARGET,
-# and the files of data/ and the contract's reference folder of that kind (meshes up to 64 KiB, scenes). New
+# and the files of data/ of that kind (meshes up to 64 KiB, the example scenes). New
 # inputs accumulate in build-fuzz/corpus/TARGET across runs; crashes, hangs (an input over 10 s) and leaks are
 # written to build-fuzz/crashes/TARGET/, each run's log to build-fuzz/fuzz-logs/TARGET.log.
 #
@@ -23,7 +23,6 @@ if [[ ! -f $out/CMakeCache.txt ]]; then
 fi
 nice cmake --build "$out" --target fuzzers -j2 >/dev/null
 
-shared=../shared/reference
 failed=0
 for t in "${targets[@]}"; do
   seeds=$out/seeds/$t corpus=$out/corpus/$t crashes=$out/crashes/$t log=$out/fuzz-logs/$t.log
@@ -33,9 +32,8 @@ for t in "${targets[@]}"; do
   cp fuzz/regressions/"$t"/* "$seeds"/ 2>/dev/null || true
   if [[ $t == scene ]]; then
     cp data/scenes/*.json "$seeds"/
-    [[ -d $shared ]] && cp "$shared"/*.json "$seeds"/
   else
-    find data "$shared" -name "*.$t" -size -64k -exec cp {} "$seeds"/ \; 2>/dev/null || true
+    find data -name "*.$t" -size -64k -exec cp {} "$seeds"/ \;
   fi
   status=0
   nice "$out/fuzz/fuzz_$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
