@@ -190,17 +190,21 @@ TEST(MeshIo, PlyByteColoursAndNormals) {
   EXPECT_EQ(m.normals[2], glm::dvec3(0, 1, 0));
 }
 
-TEST(MeshIo, PlyFloatColoursAreQuantisedAsOpenMeshDid) {
-  // OpenMesh 9's PLY reader turned float colours into bytes (int(255 c)): a known loss of at most 1/255 that the
-  // strict reader keeps, so that data/meshes/hexagon_fan.ply and every scene using it render as before.
+TEST(MeshIo, PlyFloatColoursAreUsedAsTheyAre) {
+  // SCENE_FORMAT.md "Materials and vertex colours": float colours are used as they are (OpenMesh 9's PLY reader
+  // truncated them to bytes, int(255 c), which lost up to 1/255); negative or non-finite ones are errors.
   const auto f = write_file("f.ply", std::string(ply_header("float")) +
                                          "0 0 0 0 0 1 0.25 0.5 0.75 1\n1 0 0 0 0 1 0 1 0 1\n"
-                                         "0 1 0 0 0 1 0.1 0.2 0.3 1\n3 0 1 2\n");
+                                         "0 1 0 0 0 1 0.1 0.2 1.5 1\n3 0 1 2\n");
   const TriMesh m = load_mesh(f);
   ASSERT_EQ(m.colors.size(), 3u);
-  EXPECT_EQ(m.colors[0], glm::dvec3(63.0, 127.0, 191.0) / 255.0);
+  EXPECT_EQ(m.colors[0], glm::dvec3(0.25, 0.5, 0.75));
   EXPECT_EQ(m.colors[1], glm::dvec3(0.0, 1.0, 0.0));
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(m.colors[2][a], 0.1 * (a + 1), 1.0 / 255.0);
+  EXPECT_EQ(m.colors[2], glm::dvec3(double(0.1f), double(0.2f), 1.5));
+  const auto g = write_file("g.ply", std::string(ply_header("float")) +
+                                         "0 0 0 0 0 1 0.25 -0.5 0.75 1\n1 0 0 0 0 1 0 1 0 1\n"
+                                         "0 1 0 0 0 1 0.1 0.2 0.3 1\n3 0 1 2\n");
+  EXPECT_THROW(load_mesh(g), InputError);
 }
 
 TEST(MeshIo, StlMergesVerticesAndStoresNoColoursOrNormals) {
@@ -326,6 +330,8 @@ TEST(MeshIo, CgalOffFilesLoadAndAgreeWithOpenMesh) {
 
 // Every OBJ, PLY and STL file of data/ (CGAL's and phongcl's own) reads to the same positions, triangles, normals
 // and colours as OpenMesh 9 gives them (the reader before the strict ones), or fails with both (b9.ply: no face).
+// The one difference by design: PLY float colours are used as they are, where OpenMesh truncated them to bytes, so
+// colours agree within that truncation (1/255).
 TEST(MeshIo, DataObjPlyStlFilesAgreeWithOpenMeshBitForBit) {
   std::size_t compared = 0;
   for (const auto& entry : fs::recursive_directory_iterator(PHONGCL_DATA_DIR)) {
@@ -348,7 +354,12 @@ TEST(MeshIo, DataObjPlyStlFilesAgreeWithOpenMeshBitForBit) {
     EXPECT_EQ(m.positions, om.positions);
     EXPECT_EQ(m.triangles, om.triangles);
     EXPECT_EQ(m.normals, om.normals);
-    EXPECT_EQ(m.colors, om.colors);
+    ASSERT_EQ(m.colors.size(), om.colors.size());
+    for (std::size_t i = 0; i < m.colors.size(); ++i)
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GT(m.colors[i][a] - om.colors[i][a], -1e-6) << i;  // truncation lowers (up to float rounding)
+        EXPECT_LT(m.colors[i][a] - om.colors[i][a], 1.0 / 255.0 + 1e-12) << i;
+      }
   }
   EXPECT_GE(compared, 7u);  // pig.stl, sphere.stl, sphere.ply, colored_tetra.ply, bipyramid, hexagon_fan, prism
 }
@@ -588,9 +599,9 @@ TEST(MeshIoMalformed, PlyNonFiniteOrUnparsableNumbers) {
   expect_error(write_file("col.ply", ply_header("uchar") + std::string("0 0 0 0 0 1 256 0 0 255\n1 0 0 0 0 1 0 0 0 0\n"
                                                                        "0 1 0 0 0 1 0 0 0 0\n3 0 1 2\n")),
                "not an integer of its type", 17);
-  expect_error(write_file("fcol.ply", ply_header("float") + std::string("0 0 0 0 0 1 1.5 0 0 1\n1 0 0 0 0 1 0 0 0 0\n"
+  expect_error(write_file("fcol.ply", ply_header("float") + std::string("0 0 0 0 0 1 -1.5 0 0 1\n1 0 0 0 0 1 0 0 0 0\n"
                                                                         "0 1 0 0 0 1 0 0 0 0\n3 0 1 2\n")),
-               "outside 0 ... 1", 17);
+               "not a finite value >= 0", 17);
 }
 
 TEST(MeshIoMalformed, PlyCountsDisagreeWithTheBody) {

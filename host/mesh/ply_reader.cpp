@@ -15,8 +15,8 @@
 //     nothing but white space (ASCII) or nothing at all (binary) after the last element.
 // Errors name the line (ASCII) or the byte offset (binary). Values are what OpenMesh 9 stored, so that the meshes
 // that read before read to the same bits: coordinates and normals as floats (an ASCII number rounded once to
-// float, a binary double cast to float); byte colours as they are, float colours in [0, 1] as OpenMesh's PLY
-// reader turns them into bytes, int(c * 255.0f) (a loss of up to 1/255 kept for compatibility); then / 255. Alpha
+// float, a binary double cast to float); byte colours / 255. Float colours are used as they are (rounded to
+// float), as the format says; OpenMesh's reader truncated them to bytes, int(c * 255.0f), a loss of up to 1/255. Alpha
 // is read and ignored; faces with fewer than three or repeated vertices are dropped, as OpenMesh's importer does.
 #include <cfloat>
 #include <cmath>
@@ -301,16 +301,18 @@ class PlyReader {
       case Role::red:
       case Role::green:
       case Role::blue: {
-        int byte = 0;
+        double colour = 0.0;
         if (is_float(p.type)) {
+          // SCENE_FORMAT.md "Materials and vertex colours": float colours are used as they are (stored as float).
           const float c = static_cast<float>(v.d);
-          if (!(c >= 0.0f && c <= 1.0f)) fail_at(where, "float colour " + p.name + " outside 0 ... 1" + ctx);
-          byte = static_cast<int>(c * 255.0f);  // as OpenMesh 9's PLY reader: truncated to a byte
+          if (!std::isfinite(c) || c < 0.0f)
+            fail_at(where, "float colour " + p.name + " is not a finite value >= 0" + ctx);
+          colour = c;
         } else {
           if (v.d < 0 || v.d > 255) fail_at(where, "integer colour " + p.name + " outside 0 ... 255" + ctx);
-          byte = static_cast<int>(v.d);
+          colour = static_cast<double>(static_cast<int>(v.d)) / 255.0;
         }
-        vertex_c_[p.role == Role::red ? 0 : p.role == Role::green ? 1 : 2] = static_cast<double>(byte) / 255.0;
+        vertex_c_[p.role == Role::red ? 0 : p.role == Role::green ? 1 : 2] = colour;
         return;
       }
       default:
