@@ -343,8 +343,10 @@ TEST(VertexNormals, CgalMeshesEverySchemeNoNaN) {
     TriMesh m;
     try {
       m = load_mesh(entry.path());
-    } catch (const InputError&) {
-      continue;  // refused by the strict reader (prim.off: more faces than its header declares)
+    } catch (const InputError& e) {
+      // The one file the strict reader refuses: prim.off holds more faces than its header declares.
+      EXPECT_EQ(entry.path().filename(), "prim.off") << e.what();
+      continue;
     }
     ++meshes;
     for (const NormalWeighting w : all_schemes)
