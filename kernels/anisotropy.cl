@@ -1,7 +1,7 @@
 /* Anisotropic highlights, SCENE_FORMAT.md "Anisotropic highlights": the specular exponent of Ashikhmin and Shirley
    (2000, "An Anisotropic Phong BRDF Model", J. Graphics Tools 5(2), eq. 4) without their normalisation and Fresnel
    factors, about the tangent T that the object's axis projects to on the shading normal. Only programs with
-   PHONGCL_ANISOTROPY=1 include this file (phongcl.cl). The light loops (lighting.cl, lighting_packet.cl) use it for
+   PHONGCL_ANISOTROPY=1 include this file (phongcl.cl). The light loop (lighting.cl) uses it for
    materials with `anisotropy`, under both specular models. */
 
 /* The tangent frame at a point with unit shading normal N, for the unit world-space axis a of the object
@@ -24,14 +24,8 @@ inline void anisotropic_frame(float3 a, float3 N, float3* T, float3* B) {
    difference is 0), hence exactly Blinn's highlight. The ratio does not change when H is scaled, so callers may pass
    t and b of the unnormalised l + v. Where t^2 + b^2 = 0 (no tangent, or H along N), e = (su + sv) / 2, written
    su + (sv - su) / 2 so that it cannot overflow and is s exactly when su = sv = s. */
-inline float anisotropic_exponent(float t, float b, float su, float sv) {
-  float q = t * t + b * b;
-  return q > 0.0f ? su + (sv - su) * (b * b / q) : su + (sv - su) * 0.5f;
-}
-
-/* The same for 16 lanes (the packet loop). */
-inline float16 anisotropic_exponent16(float16 t, float16 b, float su, float sv) {
-  float16 q = t * t + b * b;
-  float16 r = select((float16)(0.5f), b * b / q, q > 0.0f);
+inline lanef anisotropic_exponent(lanef t, lanef b, float su, float sv) {
+  lanef q = t * t + b * b;
+  lanef r = select(LANEF(0.5f), b * b / q, LANE_MASK(q > 0.0f));
   return su + (sv - su) * r;
 }

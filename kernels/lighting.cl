@@ -1,17 +1,35 @@
 /* Direct lighting of SCENE_FORMAT.md "Shading" and "Lights": for each point-like light sample, the Phong (or
    Blinn) term kd*I*k/r^2 + ks*I*spec/r^2 with k = N.l, nothing where N.l <= 0, and a shadow ray when shadows are on;
-   an anisotropic material's spec is that of "Anisotropic highlights" (anisotropy.cl).
-   One light sample at a time: the scalar kernel variant (PHONGCL_PACKETS=0, for kernel experiments); production
-   renders use lighting_packet.cl. Used per pixel (flat, phong) and per vertex (gouraud). */
+   an anisotropic material's spec is that of "Anisotropic highlights" (anisotropy.cl). Used per pixel (flat, phong)
+   and per vertex (gouraud).
+   The samples come in chunks of PCL_PACKET (host/render/packed_scene.cpp: PCL_LF_* fields, structure of arrays)
+   and are evaluated PCL_LANES at a time (lanes.h): 16 lanes with the 16 shadow rays traced as one packet in the
+   production variant, one lane in the scalar one; the same code either way. Lane sums are added in a fixed order,
+   so results do not depend on the local size. */
+
+#define LF(f) LANE_LOAD(chunk + (f) * PCL_PACKET)
 
 /* The spot factor of SCENE_FORMAT.md "spot" in half-angle form (docs/ROBUSTNESS.md "Cones"): with u = -l and
    the packed axis a (negated for a wide cone), q = |u - a|^2 is 2(1 - c) for a narrow cone and 2(1 + c) for a
    wide one, exact to float precision however close c is to 1 or -1, where c itself would round to +-1.
-   m = sign (k - q) is then (c - cos cutoff) * 2, and t = m / w the smoothstep's argument; w == 0: a step. */
-inline float spot_factor(float m, float w) {
-  if (!(w > 0.0f)) return (m >= 0.0f) ? 1.0f : 0.0f;
-  float t = clamp(m / w, 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
+   m = sign (k - q) is then (c - cos cutoff) * 2, and t = m / w the smoothstep's argument; w <= 0: a step. */
+inline lanef spot_factor(lanef m, lanef w) {
+  lanef t = clamp(m / select(w, LANEF(1.0f), LANE_MASK(w <= 0.0f)), 0.0f, 1.0f);
+  lanef smooth = t * t * (3.0f - 2.0f * t);
+  lanef step = select(LANEF(0.0f), LANEF(1.0f), LANE_MASK(m >= 0.0f));
+  return select(smooth, step, LANE_MASK(w <= 0.0f));
+}
+
+/* Blinn's max(0, N.H) with H = h / |h|, h = l + v (returned in hx, hy, hz), and 0 where l + v = 0
+   (SCENE_FORMAT.md "Shading"). The Blinn model and anisotropic materials share it, so that an anisotropic material
+   with shininess_u = shininess_v gives Blinn's bits. */
+inline lanef blinn_cosine(float3 N, float3 V, lanef lx, lanef ly, lanef lz, lanef* hx, lanef* hy, lanef* hz) {
+  *hx = lx + V.x;
+  *hy = ly + V.y;
+  *hz = lz + V.z;
+  lanef hl = sqrt(*hx * *hx + *hy * *hy + *hz * *hz);
+  lanef sp = fmax(0.0f, (N.x * *hx + N.y * *hy + N.z * *hz) / hl);
+  return select(sp, LANEF(0.0f), LANE_MASK(hl == 0.0f));
 }
 
 /* The direct lighting at point p (shading_point.cl); *shadow_rays counts the rays traced. */
@@ -19,83 +37,118 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
   const float3 P = p->P, N = p->N, Ng = p->Ng, V = p->V, origin_front = p->origin_front,
                origin_back = p->origin_back, kd = p->kd, ks = p->ks;
   const float shininess = p->shininess;
-  float3 acc = (float3)(0.0f);
-  for (uint i = 0; i < s->light_count; ++i) {
-    __global const PclLight* L = &s->lights[i];
-    uint kind = L->kind;
-    float3 I = vload3(0, L->intensity);
-    float3 l;
-    float r2 = 1.0f;
-    float3 lp = vload3(0, L->position);
+  __global const PacketNode* nodes = s->packet_nodes;
+  __global const float4* tri_verts = s->tri_verts;
+  __global const float* light_soa = s->light_soa;
+  /* PCL_LANES-wide groups of lanes of every chunk (one group per chunk in the production variant). */
+  const uint per_chunk = PCL_PACKET / PCL_LANES;
+  const uint groups = s->light_chunks * per_chunk;
+  lanef acc_r = LANEF(0.0f), acc_g = LANEF(0.0f), acc_b = LANEF(0.0f);
+  uint rays = 0;
+  /* Materials without a specular term (a matte floor) skip pow(): it is most of the shading cost. */
+  const int has_specular = ks.x != 0.0f || ks.y != 0.0f || ks.z != 0.0f;
+  for (uint g = 0; g < groups; ++g) {
+    __global const float* chunk =
+        light_soa + (g / per_chunk) * (PCL_LF_COUNT * PCL_PACKET) + (g % per_chunk) * PCL_LANES;
+    lanef kind = LF(PCL_LF_KIND);
+    lanef dx = LF(PCL_LF_PX) - P.x, dy = LF(PCL_LF_PY) - P.y, dz = LF(PCL_LF_PZ) - P.z;
+    lanef r2 = dx * dx + dy * dy + dz * dz;
+    lanef r = sqrt(r2);
+    lanef ax = LF(PCL_LF_AX), ay = LF(PCL_LF_AY), az = LF(PCL_LF_AZ);
 #if PHONGCL_HAS_DIRECTIONAL
-    if (kind == PCL_LIGHT_DIRECTIONAL) {
-      l = -vload3(0, L->axis);
-    } else
+    lanei directional = LANE_MASK(kind == LANEF((float)PCL_LIGHT_DIRECTIONAL));
+    lanef lx = select(dx / r, -ax, directional), ly = select(dy / r, -ay, directional),
+          lz = select(dz / r, -az, directional);
+#else
+    lanef lx = dx / r, ly = dy / r, lz = dz / r;
 #endif
-    {
-      float3 d = lp - P;
-      r2 = dot(d, d);
-      l = d / sqrt(r2);
-    }
-    float k = dot(N, l);
-    if (!(k > 0.0f)) continue;
+    lanef k = N.x * lx + N.y * ly + N.z * lz;
+    lanei active = LANE_MASK(LF(PCL_LF_VALID) != 0.0f) & LANE_MASK(k > 0.0f);
+    if (!LANE_ANY(active)) continue;
+    lanef scale = LANEF(1.0f);
 #if PHONGCL_HAS_SPOT
-    if (kind == PCL_LIGHT_SPOT) {
-      float3 e = l + vload3(0, L->axis); /* -(u - a) */
-      float m = dot(e, e);
-      m = (L->flags & PCL_LIGHT_FLAG_WIDE_CONE) ? m - L->cone_k : L->cone_k - m;
-      float f = spot_factor(m, L->cone_w);
-      if (f == 0.0f) continue;
-      I *= f;
+    {
+      /* q = |u - a|^2 with u = -l (spot_factor) */
+      lanef ex = lx + ax, ey = ly + ay, ez = lz + az;
+      lanef m = LF(PCL_LF_CONE_SIGN) * (LF(PCL_LF_CONE_K) - (ex * ex + ey * ey + ez * ez));
+      scale = select(scale, spot_factor(m, LF(PCL_LF_CONE_W)), LANE_MASK(kind == LANEF((float)PCL_LIGHT_SPOT)));
     }
 #endif
 #if PHONGCL_HAS_EMITTER
-    if (kind == PCL_LIGHT_EMITTER) {
-      float c = dot(vload3(0, L->axis), -l);
-      c = (L->flags & PCL_LIGHT_FLAG_TWO_SIDED) ? fabs(c) : c;
-      if (!(c > 0.0f)) continue;
-      I *= c;
+    {
+      lanef cl = -(ax * lx + ay * ly + az * lz); /* axis . (-l) */
+      lanef ce = select(cl, fabs(cl), LANE_MASK(LF(PCL_LF_TWO_SIDED) != 0.0f));
+      scale = select(scale, ce, LANE_MASK(kind == LANEF((float)PCL_LIGHT_EMITTER)));
     }
 #endif
-    if (L->flags & PCL_LIGHT_FLAG_INVERSE_SQUARE) I /= r2;
+    active &= LANE_MASK(scale > 0.0f);
+    scale = select(scale, scale / r2, LANE_MASK(LF(PCL_LF_INVERSE_SQUARE) != 0.0f));
 #if PHONGCL_SHADOWS
-    {
-      float3 o = (dot(Ng, l) >= 0.0f) ? origin_front : origin_back;
-      ++*shadow_rays;
+    if (LANE_ANY(active)) {
+      /* Each lane starts on the side of the surface its light is on; the lanes of each side form one packet with
+         one origin (packet_triangle's shared-origin form), so a chunk whose lights straddle the plane of Ng traces
+         two packets. */
+      lanei front = LANE_MASK((Ng.x * lx + Ng.y * ly + Ng.z * lz) >= 0.0f);
+      rays += count_lanes(active);
+      lanei sides[2] = {active & front, active & ~front};
+      float3 origins[2] = {origin_front, origin_back};
+      for (int side = 0; side < 2; ++side) {
+        if (!LANE_ANY(sides[side])) continue;
+        RayPacket pk;
+        pk.o = origins[side];
+        /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or
+           the unit direction to infinity for directional lights. */
+        pk.dx = LF(PCL_LF_PX) - pk.o.x;
+        pk.dy = LF(PCL_LF_PY) - pk.o.y;
+        pk.dz = LF(PCL_LF_PZ) - pk.o.z;
+        pk.tmax = LANEF(1.0f - 1e-4f);
 #if PHONGCL_HAS_DIRECTIONAL
-      if (kind == PCL_LIGHT_DIRECTIONAL) {
-        if (trace_any(s->nodes, s->tri_verts, o, l, INFINITY)) continue;
-      } else
+        pk.dx = select(pk.dx, lx, directional);
+        pk.dy = select(pk.dy, ly, directional);
+        pk.dz = select(pk.dz, lz, directional);
+        pk.tmax = select(pk.tmax, LANEF(INFINITY), directional);
 #endif
-      {
-        /* The segment o -> light; hits closer to the light than 1e-4 r are ignored. */
-        if (trace_any(s->nodes, s->tri_verts, o, lp - o, 1.0f - 1e-4f)) continue;
+        pk.ix = safe_rcp(pk.dx);
+        pk.iy = safe_rcp(pk.dy);
+        pk.iz = safe_rcp(pk.dz);
+        active &= ~packet_occluded(nodes, tri_verts, &pk, sides[side]);
       }
     }
 #endif
-    float3 c = kd * k;
+    lanef diffuse = k * scale;
+    lanef spec = LANEF(0.0f);
 #if PHONGCL_SPECULAR
+    if (has_specular) {
 #if PHONGCL_ANISOTROPY
-    if (p->anisotropic) {
-      /* SCENE_FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H (H = 0 where l + v = 0, so
-         spec = 0) raised to the exponent of t = H.T, b = H.B (anisotropy.cl). */
-      float3 H = normalize(l + V);
-      float sp = fmax(0.0f, dot(N, H));
-      c += ks * pow(sp, anisotropic_exponent(dot(H, p->T), dot(H, p->B), shininess, p->shininess_v));
-    } else
+      if (p->anisotropic) {
+        /* SCENE_FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H raised to the exponent
+           of t = H.T, b = H.B (anisotropy.cl), here from the unnormalised h = l + v (the exponent's ratio does
+           not depend on the length). */
+        lanef hx, hy, hz;
+        lanef sp = blinn_cosine(N, V, lx, ly, lz, &hx, &hy, &hz);
+        const float3 T = p->T, B = p->B;
+        lanef t = T.x * hx + T.y * hy + T.z * hz, b = B.x * hx + B.y * hy + B.z * hz;
+        spec = pow(sp, anisotropic_exponent(t, b, shininess, p->shininess_v)) * scale;
+      } else
 #endif
-    {
+      {
 #if PHONGCL_BLINN
-      float3 H = normalize(l + V);
-      float sp = fmax(0.0f, dot(N, H));
+        lanef hx, hy, hz;
+        lanef sp = blinn_cosine(N, V, lx, ly, lz, &hx, &hy, &hz);
 #else
-      float3 R = 2.0f * k * N - l;
-      float sp = fmax(0.0f, dot(V, R));
+        lanef rx = 2.0f * k * N.x - lx, ry = 2.0f * k * N.y - ly, rz = 2.0f * k * N.z - lz;
+        lanef sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
 #endif
-      c += ks * pow(sp, shininess);
+        spec = pow(sp, LANEF(shininess)) * scale;
+      }
     }
 #endif
-    acc += I * c;
+    lanef zero = LANEF(0.0f);
+    acc_r += select(zero, LF(PCL_LF_IR) * (kd.x * diffuse + ks.x * spec), active);
+    acc_g += select(zero, LF(PCL_LF_IG) * (kd.y * diffuse + ks.y * spec), active);
+    acc_b += select(zero, LF(PCL_LF_IB) * (kd.z * diffuse + ks.z * spec), active);
   }
-  return acc;
+  *shadow_rays += rays;
+  return (float3)(lane_sum(acc_r), lane_sum(acc_g), lane_sum(acc_b));
 }
+#undef LF

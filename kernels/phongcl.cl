@@ -9,6 +9,7 @@
 #pragma OPENCL FP_CONTRACT OFF
 #include "shared/types.h"
 #include "features.h"
+#include "lanes.h"
 #include "intersect.cl"
 #include "traverse.cl"
 #include "offset.cl"
@@ -18,19 +19,14 @@
 #endif
 #include "shading_point.cl"
 #include "lighting.cl"
-#include "lighting_packet.cl"
 
 #define PHONGCL_LANE_BITS \
   ((int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768))
 
-/* The light loop: 16 samples per packet (PHONGCL_PACKETS=1) or one at a time (the scalar variant, kept for
-   kernel experiments: `phongcl bench SCENE --variants packets,scalar`). */
+/* The light loop (lighting.cl): 16 samples per packet (PHONGCL_PACKETS=1) or one at a time (the scalar variant,
+   kept for kernel experiments: `phongcl bench SCENE --variants packets,scalar`). */
 inline float3 light_point(const SceneRefs* s, ShadingPoint p, uint* shadow_rays) {
-#if PHONGCL_PACKETS
-  return direct_lighting_packet(s, &p, shadow_rays);
-#else
   return direct_lighting(s, &p, shadow_rays);
-#endif
 }
 
 /* The camera ray of pixel (x, y) (SCENE_FORMAT.md "Camera"). */
@@ -104,14 +100,13 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
                                __global const float4* vpos, __global const float4* vnormals,
                                __global const float4* vcolors, __global const uint* vertex_object,
                                __global const PclObject* objects, __global const PclAnisotropy* anisotropy,
-                               __global const PclBvhNode* nodes, __global const PacketNode* packet_nodes, __global const float4* tri_verts,
-                               __global const PclLight* lights, uint light_count,
+                               __global const PacketNode* packet_nodes, __global const float4* tri_verts,
                                __global const float* light_soa, uint light_chunks, __global float4* out,
                                __global uint* shadow_counts) {
   uint i = get_global_id(0);
   if (i >= vertex_count) return;
   uint v = vertex_list[i];
-  SceneRefs s = {nodes, tri_verts, lights, light_count, packet_nodes, light_soa, light_chunks};
+  SceneRefs s = {tri_verts, packet_nodes, light_soa, light_chunks};
   float4 P4 = vpos[v];
   float3 P = P4.xyz; /* w: the offset magnitude of the vertex's fan (offset.cl) */
   float3 n = vnormals[v].xyz;
@@ -152,10 +147,9 @@ inline void store_pixel(PclCamera cam, __global float4* image, uint pixel, float
 __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __global const PclTriangle* tris,
                     __global const PclObject* objects, __global const PclAnisotropy* anisotropy,
                     __global const float4* vpos, __global const float4* vnormals,
-                    __global const float4* vcolors, __global const PclBvhNode* nodes,
-                    __global const PacketNode* packet_nodes, __global const float4* tri_verts,
-                    __global const PclLight* lights, uint light_count, __global const float* light_soa,
-                    uint light_chunks, __global const uint* gouraud_slot, __global const float4* gouraud_light,
+                    __global const float4* vcolors, __global const PacketNode* packet_nodes,
+                    __global const float4* tri_verts, __global const float* light_soa, uint light_chunks,
+                    __global const uint* gouraud_slot, __global const float4* gouraud_light,
                     float4 ambient, float4 background, __global float4* image, __global uint* shadow_counts) {
   uint x = get_global_id(0), y = get_global_id(1) + row0;
   if (x >= cam.width || y >= cam.height) return;
@@ -167,7 +161,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
     shadow_counts[pixel] = 0;
     return;
   }
-  SceneRefs s = {nodes, tri_verts, lights, light_count, packet_nodes, light_soa, light_chunks};
+  SceneRefs s = {tri_verts, packet_nodes, light_soa, light_chunks};
   float3 P = vload3(0, h->position);
   float3 N = vload3(0, h->normal);
   float4 Ng4 = vload4(0, h->geometric);
@@ -298,26 +292,43 @@ __kernel void trace_rays_brute(__global const float4* tri_verts, uint tri_count,
 }
 
 /* Test and bench hooks: shadow packets given by the host (bench/cpu_lighting.h's ShadowPacket). Packet p:
-   origins[p] (xyz; w: the live-lane mask, as the bits of a uint), lanes[16 p + i] = (d, tmax) of lane i. */
-inline RayPacket host_packet(__global const float4* origins, __global const float4* lanes, uint p, int16* alive) {
+   origins[p] (xyz; w: the live-lane mask, as the bits of a uint), lanes[16 p + i] = (d, tmax) of lane i. The
+   kernels trace it PCL_LANES lanes at a time, as the light loop does: one group of 16, or 16 single rays. */
+inline RayPacket host_packet(__global const float4* origins, __global const float4* lanes, uint p, uint j,
+                             lanei* alive) {
   float4 o = origins[p];
   RayPacket pk;
   pk.o = o.xyz;
+#if PHONGCL_PACKETS
   __global const float* l = (__global const float*)(lanes + 16 * p);
   float16 a = vload16(0, l), b = vload16(1, l), c = vload16(2, l), d = vload16(3, l);
   pk.dx = (float16)(a.s048c, b.s048c, c.s048c, d.s048c);
   pk.dy = (float16)(a.s159d, b.s159d, c.s159d, d.s159d);
   pk.dz = (float16)(a.s26ae, b.s26ae, c.s26ae, d.s26ae);
   pk.tmax = (float16)(a.s37bf, b.s37bf, c.s37bf, d.s37bf);
+  *alive = ((int16)(as_int(o.w)) & PHONGCL_LANE_BITS) != 0;
+#else
+  float4 l = lanes[16 * p + j];
+  pk.dx = l.x;
+  pk.dy = l.y;
+  pk.dz = l.z;
+  pk.tmax = l.w;
+  *alive = LANE_MASK((as_uint(o.w) >> j) & 1u);
+#endif
   pk.ix = safe_rcp(pk.dx);
   pk.iy = safe_rcp(pk.dy);
   pk.iz = safe_rcp(pk.dz);
-  *alive = ((int16)(as_int(o.w)) & PHONGCL_LANE_BITS) != 0;
   return pk;
 }
 
-/* The bits (1 << lane) of the true lanes of a mask. */
-inline uint lane_mask(int16 m) { return (uint)or_lanes(m & PHONGCL_LANE_BITS); }
+/* The bits (1 << lane) of the true lanes of a mask of the lanes [j, j + PCL_LANES). */
+inline uint lane_bits(lanei m, uint j) {
+#if PHONGCL_PACKETS
+  return (uint)or_lanes(m & PHONGCL_LANE_BITS);
+#else
+  return m != 0 ? 1u << j : 0u;
+#endif
+}
 
 /* blocked[p]: the mask of packet p's lanes that the shipping BVH any-hit traversal finds blocked. */
 __kernel void occluded_packets(__global const PacketNode* nodes, __global const float4* tri_verts,
@@ -325,9 +336,13 @@ __kernel void occluded_packets(__global const PacketNode* nodes, __global const 
                                __global uint* blocked) {
   uint p = get_global_id(0);
   if (p >= count) return;
-  int16 alive;
-  RayPacket pk = host_packet(origins, lanes, p, &alive);
-  blocked[p] = lane_mask(packet_occluded(nodes, tri_verts, &pk, alive));
+  uint out = 0;
+  for (uint j = 0; j < 16u; j += PCL_LANES) {
+    lanei alive;
+    RayPacket pk = host_packet(origins, lanes, p, j, &alive);
+    out |= lane_bits(packet_occluded(nodes, tri_verts, &pk, alive), j);
+  }
+  blocked[p] = out;
 }
 
 /* The same by a loop over every triangle with the shipping packet triangle test (the traversal's brute force). */
@@ -335,10 +350,14 @@ __kernel void occluded_packets_brute(__global const float4* tri_verts, uint tri_
                                      __global const float4* lanes, uint count, __global uint* blocked) {
   uint p = get_global_id(0);
   if (p >= count) return;
-  int16 alive;
-  RayPacket pk = host_packet(origins, lanes, p, &alive);
-  int16 hit = (int16)(0);
-  for (uint k = 0; k < tri_count; ++k)
-    hit |= packet_triangle(&pk, tri_verts[3 * k], tri_verts[3 * k + 1], tri_verts[3 * k + 2], alive);
-  blocked[p] = lane_mask(hit);
+  uint out = 0;
+  for (uint j = 0; j < 16u; j += PCL_LANES) {
+    lanei alive;
+    RayPacket pk = host_packet(origins, lanes, p, j, &alive);
+    lanei hit = LANEI(0);
+    for (uint k = 0; k < tri_count; ++k)
+      hit |= packet_triangle(&pk, tri_verts[3 * k], tri_verts[3 * k + 1], tri_verts[3 * k + 2], alive);
+    out |= lane_bits(hit, j);
+  }
+  blocked[p] = out;
 }

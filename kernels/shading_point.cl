@@ -1,13 +1,9 @@
-/* What the light loops read (lighting.cl, lighting_packet.cl): the scene's buffers, and the point being lit. */
+/* What the light loop reads (lighting.cl): the scene's buffers, and the point being lit. */
 
-/* The scene as the light loops see it: the binary BVH and the light list of the scalar loop, the packet BVH
-   (PacketNode: 4-wide or binary, traverse_packet.cl) and the light chunks of the packet loop. Buffers the kernel
-   variant does not read are placeholders. */
+/* The scene as the light loop sees it: the shadow rays' BVH (PacketNode: 4-wide or binary, traverse_packet.cl),
+   the triangles, and the light samples in chunks of PCL_PACKET. */
 typedef struct {
-  __global const PclBvhNode* nodes;
   __global const float4* tri_verts;
-  __global const PclLight* lights;
-  uint light_count;
   __global const PacketNode* packet_nodes;
   __global const float* light_soa;
   uint light_chunks;

@@ -1,5 +1,7 @@
-/* Scalar BVH traversal (host/bvh/bvh.h builds the tree): closest hit for primary rays, any hit with early exit for
-   the scalar light loop's shadow rays; one stack-based loop with a closest or any epilogue. */
+/* Scalar BVH traversal (host/bvh/bvh.h builds the tree): the closest hit of primary rays, with the watertight test
+   of intersect.cl, which also holds at vertices (a camera ray through a vertex must not leave a hole). One
+   stack-based loop with a closest or any epilogue; the any-hit form serves the trace_rays test hook, while shadow
+   rays, in both kernel variants, go through traverse_packet.cl. */
 
 #define PHONGCL_STACK_SIZE 64
 

@@ -2,7 +2,8 @@
 // 4-wide and the binary BVH) equal a loop over every triangle with the same packet triangle test, for 10,000 rays
 // per mesh aimed at triangle interiors, edges and vertices, with random live-lane masks and finite and infinite t
 // ranges; rays aimed at a closed mesh or at the edges of a planar grid never slip through (watertight: the edge
-// functions of a shared edge are exactly negated, which needs FP_CONTRACT off). DESIGN.md "Tests: Differential".
+// functions of a shared edge are exactly negated, which needs FP_CONTRACT off); the scalar kernel variant, the same
+// code one lane at a time (kernels/lanes.h), gives the same answers. DESIGN.md "Tests: Differential".
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -19,12 +20,14 @@ namespace {
 using test::Tris;
 
 // The scene as the renderer packs it: both BVHs and the triangles in leaf order; `bvh4` picks the traversal.
-PackedScene packed_triangles(const Tris& tris, bool bvh4) {
+// `packets` false: the scalar kernel variant, the same traversal one lane at a time (kernels/lanes.h).
+PackedScene packed_triangles(const Tris& tris, bool bvh4, bool packets = true) {
   const Bvh bvh = build_bvh(tris);
   PackedScene s;
   s.nodes = bvh.nodes;
   s.nodes4 = collapse_bvh4(bvh);
   s.features.bvh4 = bvh4;
+  s.features.packets = packets;
   for (std::uint32_t src : bvh.triangle_order)
     for (int k = 0; k < 3; ++k) s.tri_verts.push_back(glm::vec4(tris[src][k], 0.0f));
   return s;
@@ -92,7 +95,13 @@ Comparison compare_with_brute(const Tris& tris, const Packets& p, bool bvh4) {
   const PackedScene s = packed_triangles(tris, bvh4);
   const PacketTrace bvh = test::device().occluded_packets(s, p.origins, p.lanes);
   const PacketTrace brute = test::device().occluded_packets(s, p.origins, p.lanes, true);
+  // The scalar variant traces the same rays one lane at a time through the same functions: the same answers.
+  const PacketTrace scalar = test::device().occluded_packets(packed_triangles(tris, bvh4, false), p.origins, p.lanes);
   Comparison c;
+  int scalar_mismatched = 0;
+  for (std::size_t k = 0; k < p.origins.size(); ++k)
+    scalar_mismatched += __builtin_popcount(bvh.blocked[k] ^ scalar.blocked[k]);
+  EXPECT_EQ(scalar_mismatched, 0) << "the scalar variant's answers differ from the packets'";
   for (std::size_t k = 0; k < p.origins.size(); ++k) {
     const std::uint32_t mask = lane_mask_of(p.origins[k]);
     EXPECT_EQ(bvh.blocked[k] & ~mask, 0u) << "a dead lane reported blocked, packet " << k;

@@ -187,14 +187,14 @@ cl::Kernel bind(const cl::Program& program, const char* name, const Args&... arg
 
 // The scene's device buffers: only what the kernel variant reads gets data (the rest a one-element placeholder).
 struct DeviceScene {
-  cl::Buffer nodes, packet_nodes, tri_verts, tris, objects, anisotropy, positions, normals, colors, lights, light_soa,
+  cl::Buffer nodes, packet_nodes, tri_verts, tris, objects, anisotropy, positions, normals, colors, light_soa,
       gouraud_slot, gouraud_light;
-  cl_uint light_count = 0, light_chunks = 0;
+  cl_uint light_chunks = 0;
   cl_float4 ambient{}, background{};
 
   DeviceScene(const cl::Context& ctx, const PackedScene& s)
       : nodes(make_buffer(ctx, s.nodes)),
-        packet_nodes(s.features.packets && s.features.bvh4 ? make_buffer(ctx, s.nodes4) : nodes),
+        packet_nodes(s.features.bvh4 ? make_buffer(ctx, s.nodes4) : nodes),
         tri_verts(make_buffer(ctx, s.tri_verts)),
         tris(make_buffer(ctx, s.triangles)),
         objects(make_buffer(ctx, s.objects)),
@@ -202,12 +202,10 @@ struct DeviceScene {
         positions(make_buffer(ctx, s.positions)),
         normals(make_buffer(ctx, s.normals)),
         colors(make_buffer(ctx, s.colors)),
-        lights(make_buffer(ctx, s.features.packets ? std::vector<PclLight>{} : s.lights)),
-        light_soa(make_buffer(ctx, s.features.packets ? s.light_soa : std::vector<float>{})),
+        light_soa(make_buffer(ctx, s.light_soa)),
         gouraud_slot(make_buffer(ctx, s.gouraud_slot)),
         gouraud_light(ctx, CL_MEM_READ_WRITE,
                       sizeof(cl_float4) * std::max<std::size_t>(1, 2 * s.gouraud_vertices.size())),
-        light_count(static_cast<cl_uint>(s.lights.size())),
         light_chunks(static_cast<cl_uint>(s.light_chunks)),
         ambient{{s.ambient.x, s.ambient.y, s.ambient.z, 0.0f}},
         background{{s.background.x, s.background.y, s.background.z, 0.0f}} {}
@@ -239,8 +237,8 @@ std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const c
   cl::Buffer rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * ng);
   const cl_float4 eye4 = {{s.camera.eye[0], s.camera.eye[1], s.camera.eye[2], 0.0f}};
   cl::Kernel k = bind(prog, "gouraud_vertices", eye4, list, static_cast<cl_uint>(ng), d.positions, d.normals,
-                      d.colors, object, d.objects, d.anisotropy, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count,
-                      d.light_soa, d.light_chunks, d.gouraud_light, rays);
+                      d.colors, object, d.objects, d.anisotropy, d.packet_nodes, d.tri_verts, d.light_soa,
+                      d.light_chunks, d.gouraud_light, rays);
   const std::size_t local = 64;
   q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(ng, local)), cl::NDRange(local));
   std::vector<cl_uint> r(ng);
@@ -275,8 +273,8 @@ cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const Packed
                       const DeviceScene& d, const BandBuffers& band, std::size_t row0, std::size_t rows,
                       const LaunchOptions& opt) {
   cl::Kernel k = bind(prog, "shade", cam, static_cast<cl_uint>(row0), band.hits, d.tris, d.objects, d.anisotropy,
-                      d.positions, d.normals, d.colors, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count, d.light_soa,
-                      d.light_chunks, d.gouraud_slot, d.gouraud_light, d.ambient, d.background, band.image,
+                      d.positions, d.normals, d.colors, d.packet_nodes, d.tri_verts, d.light_soa, d.light_chunks,
+                      d.gouraud_slot, d.gouraud_light, d.ambient, d.background, band.image,
                       band.rays);
   return launch_band(q, k, s, rows, opt);
 }
