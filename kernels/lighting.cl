@@ -32,6 +32,13 @@ inline lanef blinn_cosine(float3 N, float3 V, lanef lx, lanef ly, lanef lz, lane
   return select(sp, LANEF(0.0f), LANE_MASK(hl == 0.0f));
 }
 
+/* x^e for the specular term: x in [0, 1] (up to rounding), e > 0 (SCENE_FORMAT.md "Materials": shininess > 0).
+   exp2(e log2 x) instead of pow(x, e), which must also handle negative, infinite and NaN arguments and a result
+   to 16 ulps: measured, it makes the shading without shadows 1.5x faster, and the pixels differ from pow's by at
+   most 2 float ulps (1.2e-7 relative) on every example and conformance scene (docs/KERNELS.md "Cheaper shading").
+   x = 0: log2 gives -inf, e (-inf) = -inf and exp2 gives 0, as pow does. */
+inline lanef spec_power(lanef x, lanef e) { return exp2(e * log2(x)); }
+
 /* The direct lighting at point p (shading_point.cl); *shadow_rays counts the rays traced. */
 inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* shadow_rays) {
   const float3 P = p->P, N = p->N, Ng = p->Ng, V = p->V, origin_front = p->origin_front,
@@ -45,7 +52,7 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
   const uint groups = s->light_chunks * per_chunk;
   lanef acc_r = LANEF(0.0f), acc_g = LANEF(0.0f), acc_b = LANEF(0.0f);
   uint rays = 0;
-  /* Materials without a specular term (a matte floor) skip pow(): it is most of the shading cost. */
+  /* Materials without a specular term (a matte floor) skip spec_power(): it is most of the shading cost. */
   const int has_specular = ks.x != 0.0f || ks.y != 0.0f || ks.z != 0.0f;
   for (uint g = 0; g < groups; ++g) {
     __global const float* chunk =
@@ -128,7 +135,7 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
         lanef sp = blinn_cosine(N, V, lx, ly, lz, &hx, &hy, &hz);
         const float3 T = p->T, B = p->B;
         lanef t = T.x * hx + T.y * hy + T.z * hz, b = B.x * hx + B.y * hy + B.z * hz;
-        spec = pow(sp, anisotropic_exponent(t, b, shininess, p->shininess_v)) * scale;
+        spec = spec_power(sp, anisotropic_exponent(t, b, shininess, p->shininess_v)) * scale;
       } else
 #endif
       {
@@ -139,7 +146,7 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
         lanef rx = 2.0f * k * N.x - lx, ry = 2.0f * k * N.y - ly, rz = 2.0f * k * N.z - lz;
         lanef sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
 #endif
-        spec = pow(sp, LANEF(shininess)) * scale;
+        spec = spec_power(sp, LANEF(shininess)) * scale;
       }
     }
 #endif
