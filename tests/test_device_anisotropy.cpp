@@ -77,7 +77,7 @@ std::int64_t max_ulps(const Image& a, const Image& b) {
 
 // SCENE_FORMAT.md: shininess_u = shininess_v = s gives e = s exactly, hence exactly Blinn's spec with shininess s,
 // whatever the specular model. The kernels compute Blinn's N.H for both with one function
-// (lighting_packet.cl blinn_cosine16; lighting.cl the same expression) and the exponent su + (sv - su) r, which is su
+// (lighting.cl blinn_cosine) and the exponent su + (sv - su) r, which is su
 // exactly: the images are the same bits.
 TEST(DeviceAnisotropy, EqualExponentsRenderBlinnBitForBit) {
   const char* s = "37.5";

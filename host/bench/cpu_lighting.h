@@ -1,4 +1,4 @@
-// The packet kernel's direct lighting (kernels/lighting_packet.cl, SCENE_FORMAT.md "Shading", "Lights") written
+// The packet kernel's direct lighting (kernels/lighting.cl, SCENE_FORMAT.md "Shading", "Lights") written
 // again in float C++ for the CPU peers of `phongcl bench` (bench/embree_peer.h): the same light chunks of 16, the
 // same per-lane terms and culling, the same shadow packets (one origin per side of the surface, 16 lanes) and the
 // same fixed-order lane sum. Visibility is a callback, so one routine both renders with Embree and lists the exact
@@ -73,7 +73,7 @@ inline glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float m) {
   return {p.x + e * n.x, p.y + e * n.y, p.z + e * n.z};
 }
 
-// Direct lighting at a point (ambient excluded), as direct_lighting_packet(). `occluded(packet)` returns the mask of
+// Direct lighting at a point (ambient excluded), as kernels/lighting.cl's direct_lighting(). `occluded(packet)` returns the mask of
 // the packet's lanes that are blocked; *shadow_rays counts the rays asked for.
 template <class Occluded>
 glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occluded&& occluded,
@@ -142,7 +142,7 @@ glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occlu
       float spec = 0.0f;
       if (has_specular) {
         float sp, e = p.shininess;
-        if (p.anisotropic) {  // lighting_packet.cl: Blinn's N.H, the exponent from the unnormalised h = l + v
+        if (p.anisotropic) {  // lighting.cl: Blinn's N.H, the exponent from the unnormalised h = l + v
           const float hx = lx[i] + p.V.x, hy = ly[i] + p.V.y, hz = lz[i] + p.V.z;
           const float hl = std::sqrt(hx * hx + hy * hy + hz * hz);
           sp = hl == 0.0f ? 0.0f : std::max(0.0f, (p.N.x * hx + p.N.y * hy + p.N.z * hz) / hl);
@@ -157,7 +157,7 @@ glm::vec3 cpu_direct_lighting(const PackedScene& s, const ShadingPoint& p, Occlu
                       rz = 2.0f * k[i] * p.N.z - lz[i];
           sp = std::max(0.0f, p.V.x * rx + p.V.y * ry + p.V.z * rz);
         }
-        spec = std::pow(sp, e) * scale[i];
+        spec = std::exp2(e * std::log2(sp)) * scale[i];  // spec_power()
       }
       acc_r[i] += lf(PCL_LF_IR, i) * (p.kd.x * diffuse + p.ks.x * spec);
       acc_g[i] += lf(PCL_LF_IG, i) * (p.kd.y * diffuse + p.ks.y * spec);
