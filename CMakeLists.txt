@@ -111,7 +111,7 @@ if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
                         nlohmann_json::nlohmann_json Threads::Threads)
   set(_host_tests ${PHONGCL_TEST_SOURCES})
   list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_device_[a-z_]+|test_geometry|device_support)\\.cpp$")
-  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli|test_conformance)\\.cpp$")
+  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli[a-z_]*|test_conformance)\\.cpp$")
   add_executable(phongcl_host_tests ${_host_tests})
   target_link_libraries(phongcl_host_tests PRIVATE phongcl_host GTest::gtest GTest::gtest_main)
   # The test suite's own folders (PHONGCL_SHARED_DIR, PHONGCL_DATA_DIR), not the phongcl binary it does not run.

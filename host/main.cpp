@@ -12,6 +12,7 @@
 
 #include "bench/kernel_bench.h"
 #include "bench/sample_sweep.h"
+#include "bench/sweep_plot.h"
 #include "bvh/embree_builder.h"
 #include "cl/cl_renderer.h"
 #include "core/error.h"
@@ -171,7 +172,7 @@ int run_bench(const BenchArgs& a) {
 }
 
 struct SweepArgs {
-  std::string scene, samples = "4,16,64,256", sampling = "stratified", reference, json, csv, platform, device;
+  std::string scene, samples = "4,16,64,256", sampling = "stratified", reference, json, csv, plot, platform, device;
   int width = 0, height = 0, repeat = 3;
   long long reference_samples = 4096;
 };
@@ -202,6 +203,15 @@ int run_sweep_command(const SweepArgs& a) {
   o.repeat = a.repeat;
   o.size.width = a.width;
   o.size.height = a.height;
+  if (!a.plot.empty()) {
+    // Checked before the sweep renders anything.
+    check_plot_tool();
+    const std::filesystem::path plot(a.plot);
+    if (plot.extension() != ".png") throw UsageError("--plot " + a.plot + ": expected a .png file");
+    const std::filesystem::path dir = plot.parent_path().empty() ? "." : plot.parent_path();
+    if (!std::filesystem::is_directory(dir))
+      throw UsageError("--plot " + a.plot + ": the folder " + dir.string() + " does not exist");
+  }
   ClRenderer renderer(DeviceSelection{a.platform, a.device});
   const auto pts = run_sweep(renderer, a.scene, o);
   std::printf("%s: error against %s\n", a.scene.c_str(),
@@ -209,6 +219,7 @@ int run_sweep_command(const SweepArgs& a) {
                                   : a.reference.c_str());
   std::fputs(sweep_table(pts).c_str(), stdout);
   write_outputs(a.json, sweep_json(pts, a.scene), a.csv, sweep_csv(pts));
+  if (!a.plot.empty()) write_sweep_plot(pts, a.plot, a.scene);
   return exit_ok;
 }
 
@@ -308,6 +319,7 @@ int run(int argc, char** argv) {
   sweep->add_option("--height", sa.height, "override the camera height");
   sweep->add_option("--json", sa.json, "write the table as JSON");
   sweep->add_option("--csv", sa.csv, "write the table as CSV");
+  sweep->add_option("--plot", sa.plot, "draw error against samples and against seconds (log-log, gnuplot) as PNG");
   sweep->add_option("--platform", sa.platform, "OpenCL platform: index or name substring");
   sweep->add_option("--device", sa.device, "OpenCL device: index or name substring");
 
