@@ -88,8 +88,12 @@ if(PHONGCL_BUILD_TESTS)
   add_executable(phongcl_tests ${PHONGCL_TEST_SOURCES})
   target_link_libraries(phongcl_tests PRIVATE phongcl_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(phongcl_tests PRIVATE
-    PHONGCL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+    PHONGCL_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/data/reference" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
     PHONGCL_BINARY="$<TARGET_FILE:phongcl>")
+  # Only the test that compares the copy of the conformance references with their published original knows where
+  # that lies (beside the repository; absent in a clone on its own, and the test then skips).
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/unit/test_reference_copy.cpp PROPERTIES
+    COMPILE_DEFINITIONS PHONGCL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
   add_dependencies(phongcl_tests phongcl)
   include(GoogleTest)
   gtest_discover_tests(phongcl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
@@ -114,7 +118,7 @@ if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
   list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli|test_conformance)\\.cpp$")
   add_executable(phongcl_host_tests ${_host_tests})
   target_link_libraries(phongcl_host_tests PRIVATE phongcl_host GTest::gtest GTest::gtest_main)
-  # The test suite's own folders (PHONGCL_SHARED_DIR, PHONGCL_DATA_DIR), not the phongcl binary it does not run.
+  # The test suite's own folders (PHONGCL_REFERENCE_DIR, PHONGCL_DATA_DIR), not the phongcl binary it does not run.
   get_target_property(_test_defs phongcl_tests COMPILE_DEFINITIONS)
   list(FILTER _test_defs EXCLUDE REGEX "^PHONGCL_BINARY=")
   target_compile_definitions(phongcl_host_tests PRIVATE ${_test_defs})

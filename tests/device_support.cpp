@@ -26,7 +26,7 @@ PreparedScene load_scene(const std::filesystem::path& file, int width, int heigh
 }
 
 std::filesystem::path data_dir() { return PHONGCL_DATA_DIR; }
-std::filesystem::path shared_dir() { return PHONGCL_SHARED_DIR; }
+std::filesystem::path reference_dir() { return PHONGCL_REFERENCE_DIR; }
 std::filesystem::path artifact_dir() {
   auto d = std::filesystem::current_path() / "test-artifacts";
   std::filesystem::create_directories(d);

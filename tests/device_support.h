@@ -19,7 +19,8 @@ Image render_device(const PreparedScene& scene, const LaunchOptions& options = {
 PreparedScene load_scene(const std::filesystem::path& file, int width = 0, int height = 0);
 
 std::filesystem::path data_dir();
-std::filesystem::path shared_dir();
+// tests/data/reference: the conformance scenes, their images and pixel tables (CGAL meshes linked from data/cgal).
+std::filesystem::path reference_dir();
 std::filesystem::path artifact_dir();  // build/test-artifacts: images written when a test fails
 
 // Writes out/ref/diff images named after the test, for a failing image comparison.

@@ -1,6 +1,7 @@
-// The conformance references of ../shared/reference/ (rendered by an independent implementation of
-// SCENE_FORMAT.md) match within 1e-4 + 1e-4 |ref| per channel on at least 99.5 % of pixels: every listed pixel of
-// the CSV tables and the whole EXR images (issue 2, "Done when" 3; the tolerance is the reference README's).
+// The conformance references of tests/data/reference/ (rendered by an independent implementation of the format,
+// docs/FORMAT.md) match within 1e-4 + 1e-4 |ref| per channel on at least 99.5 % of pixels: every listed pixel of
+// the CSV tables and the whole EXR images (the tolerance is the reference README's). The scenes name CGAL's
+// bunny00.off and fandisk.off as meshes/..., links into data/cgal/ (data/fetch_meshes.sh).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -39,9 +40,13 @@ bool within(float a, float ref) { return std::fabs(a - ref) <= 1e-4 + 1e-4 * std
 class Conformance : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Conformance, MatchesIndependentImplementation) {
-  const auto dir = test::shared_dir() / "reference";
+  const auto dir = test::reference_dir();
   const std::string name = GetParam();
   ASSERT_TRUE(std::filesystem::exists(dir / (name + ".json"))) << "missing " << dir / (name + ".json");
+  for (const auto& mesh : std::filesystem::directory_iterator(dir / "meshes"))
+    ASSERT_TRUE(std::filesystem::exists(mesh.path()))
+        << mesh.path() << " links to " << std::filesystem::read_symlink(mesh.path())
+        << ", which is missing: run data/fetch_meshes.sh to fetch CGAL's meshes";
   PreparedScene scene = test::load_scene(dir / (name + ".json"));
   RenderStats stats;
   const Image out = test::render_device(scene, {}, &stats);
@@ -72,7 +77,7 @@ TEST_P(Conformance, MatchesIndependentImplementation) {
   if (r.fraction_within() < 0.995) test::save_failure_images("conformance-" + name, out, ref);
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedReference, Conformance,
+INSTANTIATE_TEST_SUITE_P(Reference, Conformance,
                          ::testing::Values("example", "conformance", "conformance-blinn", "anisotropic",
                                            "supersampled"), [](const auto& info) {
                            std::string n = info.param;

@@ -1,4 +1,4 @@
-// Tests of the light expansion (SCENE_FORMAT.md "Lights" and the maps of "Sampling patterns"): pass-through lights,
+// Tests of the light expansion (docs/FORMAT.md "Lights" and the maps of "Sampling patterns"): pass-through lights,
 // rect, disk, triangle and mesh emitters, box and sphere volumes, per-light generators, mesh-emitter shares.
 #include <gtest/gtest.h>
 
@@ -306,7 +306,7 @@ TEST(LightSamplesMesh, OctahedronLightAllPatterns) {
   for (Sampling pattern : all_patterns) {
     Scene scene;
     Light l = area_light(LightShape::mesh, pattern, 48);
-    l.file = PHONGCL_SHARED_DIR "/reference/meshes/octa.off";
+    l.file = PHONGCL_REFERENCE_DIR "/meshes/octa.off";
     l.transform.scale = glm::dvec3(0.12);
     l.transform.translate = {0.4, 1.3, 1.4};
     scene.lights = {l};
@@ -424,7 +424,7 @@ TEST(LightSamplesVolume, StratifiedSphereMayKeepNothingWithoutNaN) {
 // ---- the conformance scene ---------------------------------------------------------------------------------------
 
 TEST(LightSamplesConformance, SampleCountsPerLight) {
-  const Scene scene = read_scene(PHONGCL_SHARED_DIR "/reference/conformance.json");
+  const Scene scene = read_scene(PHONGCL_REFERENCE_DIR "/conformance.json");
   const ExpandedLights e = expand_lights(scene);
   // rect grid 64 -> 64; disk stratified 40 -> 36; triangle halton 30; octa sobol 48; box random 27;
   // sphere grid 20 -> 19; spot, directional, two points: 1 each.
@@ -519,14 +519,14 @@ class BruteCaster {
 TEST(LightSamplesConformance, FloorPixelsMatchIndependentReference) {
   // The conformance references were rendered by an independent implementation of the contract. Floor pixels
   // (a flat, upward quad at y = -0.4935, the scene's last object) have a closed form given the light samples:
-  // ambient plus, per sample, the Phong terms of SCENE_FORMAT.md "Shading", with the samples' shadows tested by
+  // ambient plus, per sample, the Phong terms of docs/FORMAT.md "Shading", with the samples' shadows tested by
   // brute force. Every light kind and pattern reaches the floor (grid rect, stratified disk, two-sided halton
   // triangle, sobol mesh, random box, grid sphere), so a different reading of any pattern, generator or map moves
   // these pixels: changing one light's seed breaks from 5 (mesh) to 194 (box) of the 261 pixels, and the Sobol
   // points in Gray-code instead of natural order break 4. Tolerance: the reference README's 1e-4 + 1e-4 |ref|.
   // Only "conformance": its blinn twin has the same lights and would check the specular model, not the lights.
   for (const char* name : {"conformance"}) {
-    const std::string base = std::string(PHONGCL_SHARED_DIR) + "/reference/" + name;
+    const std::string base = std::string(PHONGCL_REFERENCE_DIR) + "/" + name;
     const Scene scene = read_scene(base + ".json");
     const ExpandedLights lights = expand_lights(scene);
     const SceneGeometry geometry = build_scene_geometry(scene);

@@ -1,4 +1,4 @@
-// Tests of the mesh readers (SCENE_FORMAT.md "Objects", "Materials and vertex colours"): OFF, OBJ, PLY, STL; fan
+// Tests of the mesh readers (docs/FORMAT.md "Objects", "Materials and vertex colours"): OFF, OBJ, PLY, STL; fan
 // triangulation order; integer and float colours; file normals; hand-made files of known contents in every format
 // and encoding; every data/ mesh reads to the same bits as OpenMesh (or the earlier OFF reader) gave; each class
 // of malformed file is an InputError naming the file and the line (text) or byte offset (binary).
@@ -71,7 +71,7 @@ void expect_error(const fs::path& file, const std::string& what, int line = 0) {
 
 TEST(MeshIo, OffPolygonsFanFromTheirFirstVertex) {
   // A pentagon listed from vertex 2 and a quad listed from vertex 3: the fans must start at the listed first vertex
-  // and keep the listed order (SCENE_FORMAT.md: "fan-triangulated from their first vertex").
+  // and keep the listed order (docs/FORMAT.md: "fan-triangulated from their first vertex").
   const auto f = write_file("fan.off",
                             "OFF\n6 2 0\n0 0 0\n1 0 0\n2 1 0\n1 2 0\n0 1 0\n-1 1 0\n"
                             "5 2 3 4 0 1\n4 3 1 0 5\n");
@@ -95,7 +95,7 @@ TEST(MeshIo, ObjPolygonOrder) {
 
 TEST(MeshIo, IntegerOffColoursAreDividedBy255) {
   // The contract's reference COFF: integer colours with alpha.
-  const TriMesh m = load_mesh(PHONGCL_SHARED_DIR "/reference/meshes/ccube.off");
+  const TriMesh m = load_mesh(PHONGCL_REFERENCE_DIR "/meshes/ccube.off");
   ASSERT_EQ(m.positions.size(), 8u);
   ASSERT_EQ(m.triangles.size(), 12u);
   ASSERT_EQ(m.colors.size(), 8u);
@@ -103,7 +103,7 @@ TEST(MeshIo, IntegerOffColoursAreDividedBy255) {
   EXPECT_EQ(m.colors[7], glm::dvec3(120.0 / 255.0));
   EXPECT_EQ(m.triangles[0], (Tri{0, 3, 2}));
   // OpenMesh's own reading gives the same doubles.
-  const TriMesh om = read_mesh_openmesh(PHONGCL_SHARED_DIR "/reference/meshes/ccube.off");
+  const TriMesh om = read_mesh_openmesh(PHONGCL_REFERENCE_DIR "/meshes/ccube.off");
   EXPECT_EQ(om.colors, m.colors);
   EXPECT_EQ(om.positions, m.positions);
   EXPECT_EQ(om.triangles, m.triangles);
@@ -191,7 +191,7 @@ TEST(MeshIo, PlyByteColoursAndNormals) {
 }
 
 TEST(MeshIo, PlyFloatColoursAreUsedAsTheyAre) {
-  // SCENE_FORMAT.md "Materials and vertex colours": float colours are used as they are (OpenMesh 9's PLY reader
+  // docs/FORMAT.md "Materials and vertex colours": float colours are used as they are (OpenMesh 9's PLY reader
   // truncated them to bytes, int(255 c), which lost up to 1/255); negative or non-finite ones are errors.
   const auto f = write_file("f.ply", std::string(ply_header("float")) +
                                          "0 0 0 0 0 1 0.25 0.5 0.75 1\n1 0 0 0 0 1 0 1 0 1\n"

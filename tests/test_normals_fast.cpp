@@ -1,4 +1,4 @@
-// Tests of the comparison tool's normals (issue 3, docs/NORMALS.md): the fast path against the render path's
+// Tests of the comparison tool's normals (docs/NORMALS.md): the fast path against the render path's
 // compute_vertex_normals (same bits), thread-count determinism, closed forms (cube corner, icosahedron, sphere), the
 // degenerate-face rules and fallback, crease splitting with the robust variant, and the OpenMesh peer.
 #include <gtest/gtest.h>
@@ -250,7 +250,7 @@ TEST(NormalsFast, CubeCornerAndIcosahedronClosedForms) {
 }
 
 TEST(NormalsFast, MaxExactOnIrregularSphereNearAndFar) {
-  // Done-when 1 and 2: every vertex of the irregular (cube) sphere lies on it, so Max is exact up to rounding: 1e-6°
+  // Every vertex of the irregular (cube) sphere lies on it, so Max is exact up to rounding: 1e-6°
   // at offset 0 (measured ~1e-12), 1e-5° at offset 1e6 (positions rounded to ~1e-10; cells pi/64 ~ 0.05, the
   // shortest edges of split near-collinear triangles ~0.1 cell: ~2e-8 rad ~ 1e-6°, docs/NORMALS.md).
   // The other schemes' mean error moves by less than 1 % between offset 0 and 1e6.
@@ -319,7 +319,7 @@ TEST(NormalsFast, DegenerateRulesAndFallback) {
 }
 
 TEST(NormalsFast, CgalMeshesRobustNoNaNOrZero) {
-  // Done-when 2: degtri_sliding.off and every CGAL mesh with a face, every scheme, crease 180 (fast path) and 40
+  // degtri_sliding.off and every CGAL mesh with a face, every scheme, crease 180 (fast path) and 40
   // (robust crease variant): every normal of a non-isolated vertex is unit (1e-14), none NaN or zero.
   namespace fs = std::filesystem;
   std::size_t meshes = 0;
@@ -369,10 +369,10 @@ TEST(NormalsFast, DegtriSlidingNeedsTheFallbackOnlyWhereDegenerate) {
 }
 
 TEST(NormalsFast, FandiskCreasesKeepSharpEdges) {
-  // Done-when 4: at crease 40 every corner's normal is within 30° of its own face's normal (sharp edges kept), the
+  // At crease 40 every corner's normal is within 30° of its own face's normal (sharp edges kept), the
   // edge and split counts are today's (710 creases; a change means the crease rule changed), and at 180 the same
   // mesh has corners far off their face normal (so the 30° bound is not vacuous).
-  const TriMesh m = load_mesh(PHONGCL_SHARED_DIR "/reference/meshes/fandisk.off");
+  const TriMesh m = load_mesh(PHONGCL_DATA_DIR "/cgal/fandisk.off");
   for (const NormalWeighting w : schemes) {
     SCOPED_TRACE(to_string(w));
     FallbackCounts fb;

@@ -1,4 +1,4 @@
-// Tests of build_scene_geometry (SCENE_FORMAT.md "Objects", "transform", "Vertex normals", "Materials and vertex
+// Tests of build_scene_geometry (docs/FORMAT.md "Objects", "transform", "Vertex normals", "Materials and vertex
 // colours"): render vertices per fan, points through M, normals through the inverse transpose, mirrored winding,
 // vertex colours or kd, object bookkeeping and statistics, errors naming the mesh file and the JSON path.
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using glm::dvec3;
 
-const fs::path ccube = PHONGCL_SHARED_DIR "/reference/meshes/ccube.off";  // [-1,1]^3, integer colours
+const fs::path ccube = PHONGCL_REFERENCE_DIR "/meshes/ccube.off";  // [-1,1]^3, integer colours
 
 Scene base_scene() {
   Scene s;
@@ -138,7 +138,7 @@ TEST(SceneGeometry, ZeroNormalStaysZero) {
 }
 
 TEST(SceneGeometry, BuiltInShapeWithExactNormals) {
-  // normals "file" on a built-in box: the exact per-face normals (SCENE_FORMAT.md), so each triangle's vertex
+  // normals "file" on a built-in box: the exact per-face normals (docs/FORMAT.md), so each triangle's vertex
   // normals equal its geometric normal; a sphere's are radial.
   Scene s = base_scene();
   Object box;

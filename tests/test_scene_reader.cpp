@@ -1,4 +1,4 @@
-// Tests of the scene reader (SCENE_FORMAT.md "Keys"): every class of bad input names the file and the JSON path;
+// Tests of the scene reader (docs/FORMAT.md "Keys"): every class of bad input names the file and the JSON path;
 // valid scenes, defaults, path resolution; plus the Scene helpers (overrides, spellings).
 #include <gtest/gtest.h>
 
@@ -297,7 +297,7 @@ TEST(SceneReader, DefaultsAreApplied) {
   EXPECT_EQ(scene.lights[8].json_path, "/lights/8");
 }
 
-// SCENE_FORMAT.md "Anisotropic highlights" and render.supersampling: values, defaults, and every bad input named by
+// docs/FORMAT.md "Anisotropic highlights" and render.supersampling: values, defaults, and every bad input named by
 // its JSON path.
 TEST(SceneReader, AnisotropyAndSupersampling) {
   const Scene plain = parse(base_scene());
@@ -360,7 +360,7 @@ TEST(SceneReader, PathsAreResolvedAgainstTheSceneFolder) {
 }
 
 TEST(SceneReader, ConformanceSceneParsesWithTheRightValues) {
-  const std::filesystem::path file = std::filesystem::path(PHONGCL_SHARED_DIR) / "reference" / "conformance.json";
+  const std::filesystem::path file = std::filesystem::path(PHONGCL_REFERENCE_DIR) / "conformance.json";
   const Scene scene = read_scene(file);
   EXPECT_EQ(scene.file, file);
   EXPECT_EQ(scene.camera.eye, dvec3(2.2, 1.6, 3.4));

@@ -1,4 +1,4 @@
-// Tests of vertex normals (SCENE_FORMAT.md "Vertex normals"): the four weightings against closed forms, Max's
+// Tests of vertex normals (docs/FORMAT.md "Vertex normals"): the four weightings against closed forms, Max's
 // exactness on a sphere, degenerate faces, crease splitting, non-manifold choices, file normals, and every CGAL mesh
 // under every scheme without a NaN.
 #include <gtest/gtest.h>
@@ -78,7 +78,7 @@ TEST(VertexNormals, BoxCornerClosedForms) {
 // The regular icosahedron: 12 vertices (0, ±1, ±φ) and cyclic permutations; faces are the vertex triples with all
 // three edges of length 2, oriented outward.
 TriMesh icosahedron() {
-  TriMesh m = make_icosphere({0, 0, 0}, 1.0, 0);  // the regular icosahedron of SCENE_FORMAT.md
+  TriMesh m = make_icosphere({0, 0, 0}, 1.0, 0);  // the regular icosahedron of docs/FORMAT.md
   return m;
 }
 
@@ -292,7 +292,7 @@ TEST(VertexNormals, FandiskCreases) {
   // fandisk is a CAD part: flat and cylindrical patches meeting at sharp feature lines. Its triangulation gives
   // 6475 vertices, 12946 triangles, 19419 edges. At crease 40 the feature lines (a few hundred edges) are creases
   // and smooth patches are not; the count can only fall as the crease angle grows, and is 0 at 180.
-  const TriMesh m = load_mesh(PHONGCL_SHARED_DIR "/reference/meshes/fandisk.off");
+  const TriMesh m = load_mesh(PHONGCL_DATA_DIR "/cgal/fandisk.off");
   ASSERT_EQ(m.triangles.size(), 12946u);
   std::size_t previous = SIZE_MAX;
   for (const double c : {10.0, 20.0, 40.0, 60.0, 90.0, 180.0}) {
