@@ -1,4 +1,4 @@
-// Tests of the closed-form area-light irradiance (reference/analytic_irradiance.h, SCENE_FORMAT.md "Lights" area
+// Tests of the closed-form area-light irradiance (reference/analytic_irradiance.h, docs/FORMAT.md "Lights" area
 // lights): each closed form against a brute-force numeric integral of L cos(theta) cos(theta_L) / r^2 over the
 // emitter, plus limits with known values.
 #include <gtest/gtest.h>

@@ -456,7 +456,7 @@ TEST(Bvh, WatertightBunny) {
   watertight("bunny", m, 20000, 22);
 }
 
-// Build time (reported; asserted only against a generous bound, since the machine is shared): the brief asks for
+// Build time (reported; asserted only against a generous bound, since the machine is shared): the target is
 // well under 100 ms for the bunny and about 1 s for 1M triangles on one core.
 TEST(Bvh, BuildTime) {
   const Mesh m = bunny();

@@ -1,4 +1,4 @@
-// Anisotropic highlights in the kernels (SCENE_FORMAT.md "Anisotropic highlights"): equal exponents give Blinn's
+// Anisotropic highlights in the kernels (docs/FORMAT.md "Anisotropic highlights"): equal exponents give Blinn's
 // image bit for bit (both specular models, every shading mode, packet and scalar light loops), the kernels agree
 // with the double reference on scenes built for it, and only scenes that use the feature get its code and buffer.
 #include <gtest/gtest.h>
@@ -75,7 +75,7 @@ std::int64_t max_ulps(const Image& a, const Image& b) {
 
 }  // namespace
 
-// SCENE_FORMAT.md: shininess_u = shininess_v = s gives e = s exactly, hence exactly Blinn's spec with shininess s,
+// docs/FORMAT.md: shininess_u = shininess_v = s gives e = s exactly, hence exactly Blinn's spec with shininess s,
 // whatever the specular model. The kernels compute Blinn's N.H for both with one function
 // (lighting_packet.cl blinn_cosine16; lighting.cl the same expression) and the exponent su + (sv - su) r, which is su
 // exactly: the images are the same bits.

@@ -1,6 +1,6 @@
 // Kernel renders against closed forms and invariants: a quad under a point light (kd I cos(theta) / r^2, with and
 // without falloff), a spot light (zero outside its cone), no self-shadowing under grazing light, and identical bits
-// across runs and local sizes (issue 2 "Tests"). SCENE_FORMAT.md "Camera", "Shading", "Lights".
+// across runs and local sizes. docs/FORMAT.md "Camera", "Shading", "Lights".
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -18,7 +18,7 @@ PreparedScene from_json(const std::string& json) {
   return prepare_scene(parse_scene(json, test::data_dir() / "scenes", "test scene"));
 }
 
-// The camera ray of SCENE_FORMAT.md "Camera" in double, hit with the plane y = 0.
+// The camera ray of docs/FORMAT.md "Camera" in double, hit with the plane y = 0.
 glm::dvec3 plane_hit(const Camera& c, int x, int y) {
   const glm::dvec3 f = glm::normalize(c.target - c.eye);
   const glm::dvec3 r = glm::normalize(glm::cross(f, c.up));

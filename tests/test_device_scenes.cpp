@@ -1,7 +1,6 @@
 // Every example scene of data/scenes/ rendered by the kernels agrees with the double-precision CPU reference
-// (host/reference/) within 1e-4 + 1e-4 |ref| per channel on at least 99.9 % of pixels, with no non-finite pixel
-// (issue 2, "Done when" 2). Rendered at reduced size (the samples of each light as the scene gives them) to keep
-// the suite fast; `phongcl render SCENE --oracle` runs the same check at full size.
+// (host/reference/) within 1e-4 + 1e-4 |ref| per channel on at least 99.9 % of pixels, with no non-finite pixel.
+// Rendered at reduced size (the samples of each light as the scene gives them) to keep the suite fast; `phongcl render SCENE --oracle` runs the same check at full size.
 #include <gtest/gtest.h>
 
 #include "device_support.h"

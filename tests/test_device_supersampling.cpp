@@ -1,4 +1,4 @@
-// render.supersampling in the kernels (SCENE_FORMAT.md "Camera"): sub-sample (i, j) of pixel (x, y) is the ray of
+// render.supersampling in the kernels (docs/FORMAT.md "Camera"): sub-sample (i, j) of pixel (x, y) is the ray of
 // pixel (k x + i, k y + j) of the image k times as large, so a supersampled render is that large image box-filtered
 // (sum in the order j k + i, divided by k^2) bit for bit; the bits do not depend on the run, the local size or the
 // band height; the gouraud vertex stage runs once; and scenes without it get no supersampling code.

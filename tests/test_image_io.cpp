@@ -1,4 +1,4 @@
-// Tests of image output and input (image/image_io.h, SCENE_FORMAT.md "Output") and of contact sheets
+// Tests of image output and input (image/image_io.h, docs/FORMAT.md "Output") and of contact sheets
 // (image/contact_sheet.h): 8-bit sRGB bytes exactly per the contract, float formats exact, RGBE within its
 // precision, failed writes leave nothing behind.
 #include <gtest/gtest.h>

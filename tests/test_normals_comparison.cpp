@@ -1,4 +1,4 @@
-// Tests of the comparison runner (issue 3, docs/NORMALS.md): analytic surfaces, the error metrics, the CSV columns,
+// Tests of the comparison runner (docs/NORMALS.md): analytic surfaces, the error metrics, the CSV columns,
 // mesh files against the mean of the schemes, and the convergence fit.
 #include <gtest/gtest.h>
 
@@ -238,7 +238,7 @@ TEST(NormalsComparison, MeshFileComparesAgainstTheMean) {
 
 TEST(NormalsComparison, ConvergenceOrders) {
   // A small ladder (resolutions 8 ... 64, 3 halvings; the CLI default is 5 levels): on the regular torus uniform,
-  // area and angle converge at second order, on the irregular one every scheme at first order (bands as issue 3).
+  // area and angle converge at second order, on the irregular one every scheme at first order (the bands of docs/NORMALS.md "Measured").
   ComparisonOptions opt;
   opt.repeat = 1;
   opt.schemes = {"uniform", "area", "angle", "max"};

@@ -1,4 +1,4 @@
-// Tests of the double-precision reference renderer (SCENE_FORMAT.md "Camera", "Shading", "Lights" shading and
+// Tests of the double-precision reference renderer (docs/FORMAT.md "Camera", "Shading", "Lights" shading and
 // shadows) and of its own BVH and watertight ray/triangle test, on tiny scenes built in code whose pixels have
 // closed forms. Nothing here uses the scene reader, the mesh loader or the light expansion.
 #include <gtest/gtest.h>
@@ -157,7 +157,7 @@ void expect_near_rel(const dvec3& got, const dvec3& want, double rel = 1e-6, con
     EXPECT_NEAR(got[k], want[k], rel * std::max(std::abs(want[k]), 1e-3)) << what << " channel " << k;
 }
 
-// An icosphere (SCENE_FORMAT.md "Objects" construction) for the shadow and robustness tests.
+// An icosphere (docs/FORMAT.md "Objects" construction) for the shadow and robustness tests.
 void icosphere(const dvec3& center, double radius, int subdivisions, std::vector<dvec3>& p,
                std::vector<std::array<std::uint32_t, 3>>& tris) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
@@ -224,7 +224,7 @@ TEST(ReferenceRenderer, QuadUnderPointLightMatchesClosedForm) {
   }
 }
 
-// render.supersampling k (SCENE_FORMAT.md "Camera"): each pixel is the mean of the closed-form values at the k^2
+// render.supersampling k (docs/FORMAT.md "Camera"): each pixel is the mean of the closed-form values at the k^2
 // points (x + (i + 0.5)/k, y + (j + 0.5)/k); k = 1 keeps the pixel centre.
 TEST(ReferenceRenderer, SupersamplingIsTheBoxFilteredMeanOfSubSampleRays) {
   const dvec3 kd(0.8, 0.6, 0.4), light(0.3, 1.5, -0.2), intensity(2.0, 1.0, 0.5), background(0.1, 0.2, 0.3);
@@ -355,7 +355,7 @@ TEST(ReferenceRenderer, SpecularClampsNegativeCosine) {
 
 // ---- anisotropic highlights: values worked out by hand ----------------------------------------------------------
 
-// SCENE_FORMAT.md "Anisotropic highlights" on the one-pixel scene of SpecularHighlightByHand (N = +y,
+// docs/FORMAT.md "Anisotropic highlights" on the one-pixel scene of SpecularHighlightByHand (N = +y,
 // H = (1,2,1)/sqrt6, c = N.H = 2/sqrt6, I/r^2 = 1, kd 0.5, ks 0.25, ambient 0.02). The axis (2, 5, 1) projects onto
 // the plane as T = (2,0,1)/sqrt5, B = N x T = (1,0,-2)/sqrt5: t = H.T = 3/sqrt30, b = H.B = -1/sqrt30,
 // b^2 / (t^2 + b^2) = 1/10. With shininess_u 10, shininess_v 50: e = 10 + 40/10 = 14, spec = (4/6)^7 = (2/3)^7;
@@ -506,7 +506,7 @@ TEST(ReferenceRenderer, GouraudInterpolatesVertexLighting) {
   }
 }
 
-// The anisotropic exponent of SCENE_FORMAT.md "Anisotropic highlights" at one point, from point lights (written
+// The anisotropic exponent of docs/FORMAT.md "Anisotropic highlights" at one point, from point lights (written
 // out again from the format: the reference's own code is not trusted here).
 dvec3 anisotropic_lighting(const dvec3& p, const dvec3& n, const dvec3& eye, const dvec3& kd, const dvec3& ks,
                            const dvec3& axis, double su, double sv,
@@ -529,7 +529,7 @@ dvec3 anisotropic_lighting(const dvec3& p, const dvec3& n, const dvec3& eye, con
   return sum;
 }
 
-// Gouraud evaluates the anisotropic highlight at each vertex with that vertex's normal (T follows it, SCENE_FORMAT.md
+// Gouraud evaluates the anisotropic highlight at each vertex with that vertex's normal (T follows it, docs/FORMAT.md
 // "Anisotropic highlights"), then interpolates; phong with the interpolated normal, for both specular models.
 TEST(ReferenceRenderer, AnisotropicGouraudAndPhongFollowTheNormal) {
   const Tri1 tri;

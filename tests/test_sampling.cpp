@@ -1,4 +1,4 @@
-// Tests of the sampling patterns (SCENE_FORMAT.md "Sampling patterns"): SplitMix64 and the light generators, grid,
+// Tests of the sampling patterns (docs/FORMAT.md "Sampling patterns"): SplitMix64 and the light generators, grid,
 // stratified, random, Halton and Owen-scrambled Sobol point sets, and the sphere lattice.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,5 @@
-// The example scenes of data/scenes/ together use every key of SCENE_FORMAT.md's key table and every value of each
-// enumerated key (issue 2: "at least eight, together covering every key of the format, and a test that checks that
-// coverage"). Reads the JSON directly, so a key the reader silently ignored would still be seen here.
+// The example scenes of data/scenes/ together use every key of docs/FORMAT.md's key table and every value of each
+// enumerated key (at least eight scenes, together covering every key of the format). Reads the JSON directly, so a key the reader silently ignored would still be seen here.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -64,7 +63,7 @@ std::set<std::string> features(const json& j) {
   return out;
 }
 
-// Every key of SCENE_FORMAT.md's table, per context, and every value of the enumerated ones.
+// Every key of docs/FORMAT.md's table, per context, and every value of the enumerated ones.
 const std::vector<std::string> required = {
     "format", "camera", "render", "materials", "objects", "lights",
     "camera.eye", "camera.target", "camera.up", "camera.fov_y", "camera.width", "camera.height",

@@ -1,4 +1,4 @@
-// Tests of the built-in shapes (SCENE_FORMAT.md "Objects"): counts, outward orientation, closedness, the box's
+// Tests of the built-in shapes (docs/FORMAT.md "Objects"): counts, outward orientation, closedness, the box's
 // diagonal rule and the exact "file" normals.
 #include <gtest/gtest.h>
 

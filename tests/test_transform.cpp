@@ -1,4 +1,4 @@
-// Tests of Transform (SCENE_FORMAT.md "Objects", `transform`): M = T * Rz(c) * Ry(b) * Rx(a) * S, rotation senses,
+// Tests of Transform (docs/FORMAT.md "Objects", `transform`): M = T * Rz(c) * Ry(b) * Rx(a) * S, rotation senses,
 // order of operations, the normal matrix and mirroring.
 #include <gtest/gtest.h>
 

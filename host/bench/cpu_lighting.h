@@ -1,4 +1,4 @@
-// The packet kernel's direct lighting (kernels/lighting_packet.cl, SCENE_FORMAT.md "Shading", "Lights") written
+// The packet kernel's direct lighting (kernels/lighting_packet.cl, docs/FORMAT.md "Shading", "Lights") written
 // again in float C++ for the CPU peers of `phongcl bench` (bench/embree_peer.h): the same light chunks of 16, the
 // same per-lane terms and culling, the same shadow packets (one origin per side of the surface, 16 lanes) and the
 // same fixed-order lane sum. Visibility is a callback, so one routine both renders with Embree and lists the exact

@@ -1,6 +1,6 @@
 // BVH build (binned SAH, Wald 2007) over world-space float triangles, its statistics, and a host-side float
 // traversal (watertight triangle test, robust slab test) used by the tests as the oracle of the kernels' traversal.
-// Not part of SCENE_FORMAT.md itself: it is how every ray of "Camera" and "Shadows" finds its triangles.
+// Not part of docs/FORMAT.md itself: it is how every ray of "Camera" and "Shadows" finds its triangles.
 #include "bvh/bvh.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// Error kinds and their exit codes (DESIGN.md "Errors"; issue 2: 1 internal, 2 usage, 3 bad input, 4 kernel build,
-// 5 OpenCL runtime or no device). Only main() catches; everything else throws one of these.
+// Error kinds and their exit codes (README "Commands": 1 internal, 2 usage, 3 bad input, 4 kernel build, 5 OpenCL
+// runtime or no device). Only main() catches; everything else throws one of these.
 #pragma once
 #include <stdexcept>
 #include <string>

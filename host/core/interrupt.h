@@ -1,5 +1,5 @@
 // SIGINT handling: the handler only sets a flag; long work polls it and throws Interrupted, so the normal unwinding
-// removes temporary files and no partial output is left (issue 2: "an interrupt leaves no output file").
+// removes temporary files and no partial output is left: an interrupt leaves no output file.
 #pragma once
 #include "core/error.h"
 

@@ -1,5 +1,5 @@
 // Contact sheets: several linear images side by side in a grid, each with a text label under it (used by the
-// normal-weighting comparison tool; not part of SCENE_FORMAT.md).
+// normal-weighting comparison tool; not part of docs/FORMAT.md).
 #pragma once
 #include <string>
 #include <vector>

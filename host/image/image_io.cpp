@@ -1,4 +1,4 @@
-// Image output and input through OpenImageIO 2.4 (SCENE_FORMAT.md "Output"): 8-bit formats get
+// Image output and input through OpenImageIO 2.4 (docs/FORMAT.md "Output"): 8-bit formats get
 // round(255 * srgb(clamp(v, 0, 1))) computed here in double (OIIO's colorconvert does not clamp), EXR and TIFF get
 // linear 32-bit floats, HDR gets RGBE. Writes go to "<stem>.tmp-<pid><ext>" in the same folder and are renamed.
 #include "image/image_io.h"
@@ -55,7 +55,7 @@ void write_image(const Image& image, const std::filesystem::path& file) {
   PHONGCL_CHECK(image.width > 0 && image.height > 0, "write_image: empty image");
   PHONGCL_CHECK(image.rgb.size() == std::size_t(image.width) * std::size_t(image.height) * 3,
                 "write_image: pixel array does not match the size");
-  // SCENE_FORMAT.md "Output": no pixel is ever NaN or infinite; one reaching the writer is a bug upstream.
+  // docs/FORMAT.md "Output": no pixel is ever NaN or infinite; one reaching the writer is a bug upstream.
   PHONGCL_CHECK(std::all_of(image.rgb.begin(), image.rgb.end(), [](float v) { return std::isfinite(v); }),
                 "write_image: non-finite pixel value");
 

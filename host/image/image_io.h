@@ -1,4 +1,4 @@
-// Image output and input through OpenImageIO (SCENE_FORMAT.md "Output"): 8-bit formats (PNG, JPEG, ...) store
+// Image output and input through OpenImageIO (docs/FORMAT.md "Output"): 8-bit formats (PNG, JPEG, ...) store
 // round(255 * srgb(clamp(v, 0, 1))); EXR and TIFF store linear 32-bit floats; HDR stores RGBE. Writes go to a
 // temporary name in the same folder and are renamed, so a failure leaves no output file.
 #pragma once

@@ -1,4 +1,4 @@
-// Mesh area emitters in world space (SCENE_FORMAT.md "Lights" area mesh: A is the sum over the non-degenerate faces
+// Mesh area emitters in world space (docs/FORMAT.md "Lights" area mesh: A is the sum over the non-degenerate faces
 // after the transform; n_L the face normal).
 #include "lights/emitter_mesh.h"
 

@@ -1,4 +1,4 @@
-// Helpers of the area-light expansion (SCENE_FORMAT.md "Lights" area, "Sampling patterns" disk and mesh maps):
+// Helpers of the area-light expansion (docs/FORMAT.md "Lights" area, "Sampling patterns" disk and mesh maps):
 // the mesh emitter in world space, its per-face sample shares, the disk frame and the concentric disk map. Exposed
 // so the tests (and the reference renderer) use exactly the maps the expansion uses.
 #pragma once
@@ -23,7 +23,7 @@ struct EmitterMesh {
   double total_area = 0.0;                           // A, the sum of areas
 };
 
-// Points through `matrix` (SCENE_FORMAT.md "transform" M); faces degenerate by the "Vertex normals" test
+// Points through `matrix` (docs/FORMAT.md "Objects" M); faces degenerate by the "Vertex normals" test
 // (|e1 x e2| <= 1e-12 |e1| |e2|, applied to the world-space corners) are dropped. When det(M) < 0 the face normal
 // is negated, as for objects, so that a mirrored emitter still emits to the side its normals face.
 // InputError (naming `where`) when no face with positive area is left.

@@ -1,4 +1,4 @@
-// Expands every light of a scene into point samples: SCENE_FORMAT.md "Lights" (point, directional, spot, area,
+// Expands every light of a scene into point samples: docs/FORMAT.md "Lights" (point, directional, spot, area,
 // volume) with the maps of "Sampling patterns" (rect, disk, triangle, mesh, box volume, sphere volume).
 #include "lights/light_samples.h"
 
@@ -21,7 +21,7 @@ struct EmitterTriangle {
   glm::dvec3 normal;  // n_L, unit
 };
 
-// Triangle map of SCENE_FORMAT.md: b0 = 1 - sqrt(s.x), b1 = s.y sqrt(s.x) (uniform by area; Shirley & Chiu 1997,
+// Triangle map of docs/FORMAT.md: b0 = 1 - sqrt(s.x), b1 = s.y sqrt(s.x) (uniform by area; Shirley & Chiu 1997,
 // Turk 1990).
 glm::dvec3 map_to_triangle(const EmitterTriangle& t, const glm::dvec2& s) {
   const double r = std::sqrt(s.x);

@@ -1,4 +1,4 @@
-// Lights expanded to point samples (SCENE_FORMAT.md "Lights" and "Sampling patterns"): every area and volume light
+// Lights expanded to point samples (docs/FORMAT.md "Lights" and "Sampling patterns"): every area and volume light
 // becomes the M point lights its pattern gives; point, spot and directional lights pass through as one sample each.
 #pragma once
 #include <cstdint>

@@ -1,5 +1,5 @@
 // Point sets for sampled lights: SplitMix64, grid, stratified, random, Halton and Owen-scrambled Sobol patterns in
-// [0,1)^2, [0,1)^3 and the unit ball, exactly as SCENE_FORMAT.md "Sampling patterns" fixes them (docs/SAMPLING.md).
+// [0,1)^2, [0,1)^3 and the unit ball, exactly as docs/FORMAT.md "Sampling patterns" fixes them (docs/SAMPLING.md).
 #include "lights/sampling.h"
 
 #include <array>
@@ -58,7 +58,7 @@ constexpr std::uint32_t reverse_bits(std::uint32_t x) {
 
 constexpr double two_pow_minus_32 = 0x1.0p-32;
 
-// k for the square grid, the box lattice and the sphere lattice (SCENE_FORMAT.md "grid").
+// k for the square grid, the box lattice and the sphere lattice (docs/FORMAT.md "Sampling patterns").
 std::uint32_t grid_k2(std::uint32_t n) {
   return static_cast<std::uint32_t>(std::max(1L, std::lround(std::sqrt(static_cast<double>(n)))));
 }
@@ -83,7 +83,7 @@ std::vector<glm::vec<Dims, double>> sobol_points(std::uint32_t n, SplitMix64& rn
   return points;
 }
 
-// r = cbrt(s.x), z = 1 - 2 s.y, phi = 2 pi s.z: uniform in the unit ball (SCENE_FORMAT.md "Sphere volume").
+// r = cbrt(s.x), z = 1 - 2 s.y, phi = 2 pi s.z: uniform in the unit ball (docs/FORMAT.md "Sampling patterns").
 glm::dvec3 map_to_ball(const glm::dvec3& s) {
   const double r = std::cbrt(s.x);
   const double z = 1.0 - 2.0 * s.y;

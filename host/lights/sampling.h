@@ -1,4 +1,4 @@
-// The sampling patterns of SCENE_FORMAT.md "Sampling patterns": SplitMix64, grid, stratified, random, Halton and
+// The sampling patterns of docs/FORMAT.md "Sampling patterns": SplitMix64, grid, stratified, random, Halton and
 // Owen-scrambled Sobol point sets in [0,1)^2 and [0,1)^3, exactly as the contract fixes them.
 #pragma once
 #include <cstdint>
@@ -10,7 +10,7 @@
 
 namespace phongcl {
 
-// SplitMix64 (Steele, Lea, Flood 2014), as in SCENE_FORMAT.md.
+// SplitMix64 (Steele, Lea, Flood 2014), as in docs/FORMAT.md.
 class SplitMix64 {
  public:
   explicit SplitMix64(std::uint64_t state) : state_(state) {}

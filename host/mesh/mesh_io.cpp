@@ -1,4 +1,4 @@
-// Mesh files into TriMesh (SCENE_FORMAT.md "Objects": OBJ, OFF, PLY, STL; polygons fan-triangulated from their
+// Mesh files into TriMesh (docs/FORMAT.md "Objects": OBJ, OFF, PLY, STL; polygons fan-triangulated from their
 // first vertex, a triangle keeping its face's vertex order; "Materials and vertex colours": integer colours / 255,
 // float colours as they are, alpha ignored; a mesh with no face is an error).
 //

@@ -1,4 +1,4 @@
-// Reads OBJ, OFF, PLY and STL meshes into a TriMesh (SCENE_FORMAT.md "Objects": polygons fan-triangulated from
+// Reads OBJ, OFF, PLY and STL meshes into a TriMesh (docs/FORMAT.md "Objects": polygons fan-triangulated from
 // their first vertex, vertex colours and normals when the file has them) with phongcl's strict readers
 // (mesh/mesh_readers.h). Missing, unreadable, malformed, truncated or face-less files throw InputError naming the
 // file and the line or byte offset. OpenMesh types stay inside mesh/.

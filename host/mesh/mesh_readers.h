@@ -1,4 +1,4 @@
-// phongcl's strict mesh readers, one per format (SCENE_FORMAT.md "Objects"): each reads the whole file from memory,
+// phongcl's strict mesh readers, one per format (docs/FORMAT.md "Objects"): each reads the whole file from memory,
 // rejects whatever is malformed with an InputError naming the file and the line (text) or byte offset (binary),
 // and gives the same TriMesh OpenMesh 9 gave for every well-formed file of data/ (tests/test_mesh_io.cpp).
 // load_mesh() and parse_mesh() (mesh/mesh_io.h) choose among them by extension.

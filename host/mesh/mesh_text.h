@@ -1,4 +1,4 @@
-// Shared pieces of phongcl's strict mesh readers (SCENE_FORMAT.md "Objects"): the file's bytes and name, errors that
+// Shared pieces of phongcl's strict mesh readers (docs/FORMAT.md "Objects"): the file's bytes and name, errors that
 // name the file and the line or byte offset (InputError, exit code 3), number parsing that accepts only what the
 // whole token spells as a finite number, lines split into whitespace tokens, and the face rules every reader shares
 // (fan triangulation from the first vertex; faces OpenMesh's importer drops are dropped). Internal to host/mesh/.

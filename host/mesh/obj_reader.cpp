@@ -1,4 +1,4 @@
-// phongcl's strict Wavefront OBJ reader (SCENE_FORMAT.md "Objects": polygons fan-triangulated from their first
+// phongcl's strict Wavefront OBJ reader (docs/FORMAT.md "Objects": polygons fan-triangulated from their first
 // vertex; "Materials and vertex colours": OBJ colours "v x y z r g b" are floats, used as they are; "file"
 // normals from "vn" through the faces' v//vn references).
 //

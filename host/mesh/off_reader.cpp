@@ -1,4 +1,4 @@
-// phongcl's strict reader for OFF (SCENE_FORMAT.md "Objects": [ST][C][N]OFF with integer or float vertex colours
+// phongcl's strict reader for OFF (docs/FORMAT.md "Objects": [ST][C][N]OFF with integer or float vertex colours
 // and vertex normals; polygons fan-triangulated from their first vertex), ASCII and binary ("OFF BINARY", Geomview's
 // big-endian layout, below). Written because OpenMesh 9's OFF reader, measured on this machine (DESIGN.md
 // "Platform facts" and the CGAL data set):

@@ -1,4 +1,4 @@
-// The plain OpenMesh 9 read path (SCENE_FORMAT.md "Objects") that phongcl's strict readers replaced, kept so that
+// The plain OpenMesh 9 read path (docs/FORMAT.md "Objects") that phongcl's strict readers replaced, kept so that
 // tests can check the strict readers against it. No OpenMesh type appears here; load_mesh() (mesh/mesh_io.h) is the
 // entry point everything else uses.
 #pragma once

@@ -1,4 +1,4 @@
-// phongcl's strict PLY reader, ASCII and binary (SCENE_FORMAT.md "Objects"; "Materials and vertex colours": byte
+// phongcl's strict PLY reader, ASCII and binary (docs/FORMAT.md "Objects"; "Materials and vertex colours": byte
 // colours / 255; "Vertex normals" "file": nx ny nz).
 //
 // Why not a library: measured on this machine, Assimp 5.2 reads a PLY truncated inside its vertex list (with a
@@ -303,7 +303,7 @@ class PlyReader {
       case Role::blue: {
         double colour = 0.0;
         if (is_float(p.type)) {
-          // SCENE_FORMAT.md "Materials and vertex colours": float colours are used as they are (stored as float).
+          // docs/FORMAT.md "Materials and vertex colours": float colours are used as they are (stored as float).
           const float c = static_cast<float>(v.d);
           if (!std::isfinite(c) || c < 0.0f)
             fail_at(where, "float colour " + p.name + " is not a finite value >= 0" + ctx);

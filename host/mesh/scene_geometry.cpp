@@ -1,4 +1,4 @@
-// All objects of a scene as one world-space triangle set (SCENE_FORMAT.md "Objects", "transform", "Vertex normals",
+// All objects of a scene as one world-space triangle set (docs/FORMAT.md "Objects", "transform", "Vertex normals",
 // "Materials and vertex colours"): mesh or built-in shape, vertex normals in object space, then points through M,
 // normals through the inverse transpose of M's 3x3 part, renormalised; det(M) < 0 reverses each triangle's winding
 // so that the geometric normal is negated along with the vertex normals.

@@ -1,6 +1,6 @@
 // Assembles every object of a scene into one world-space triangle set: mesh or shape, vertex normals (weighting,
 // creases), transform (points by M, normals by the inverse transpose, renormalised; det(M) < 0 reverses each
-// triangle's winding so the geometric normal is negated, SCENE_FORMAT.md "transform"), vertex colours.
+// triangle's winding so the geometric normal is negated, docs/FORMAT.md "Objects"), vertex colours.
 #pragma once
 #include <array>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// phongcl's strict STL reader, ASCII and binary (SCENE_FORMAT.md "Objects": triangles keep their vertex order; STL
+// phongcl's strict STL reader, ASCII and binary (docs/FORMAT.md "Objects": triangles keep their vertex order; STL
 // stores neither vertex colours nor vertex normals, so "file" normals are an error for it).
 //
 // Why not a library: measured on this machine, Assimp 5.2 reads a binary STL with a NaN coordinate without a word

@@ -1,5 +1,5 @@
 // An indexed triangle mesh in object space, double precision: what the mesh reader and the built-in shapes
-// produce (SCENE_FORMAT.md "Objects") and what the normal weightings consume.
+// produce (docs/FORMAT.md "Objects") and what the normal weightings consume.
 #pragma once
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // Vertex normals: uniform, area, angle and Max weights, crease splitting into fans, "file" normals
-// (SCENE_FORMAT.md "Vertex normals"). Object space, double precision.
+// (docs/FORMAT.md "Vertex normals"). Object space, double precision.
 //
 // Weights multiply the unit face normal n_f = normalize((p1 - p0) x (p2 - p0)); e1, e2 are the face's two edges
 // leaving the vertex:

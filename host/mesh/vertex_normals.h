@@ -1,4 +1,4 @@
-// Vertex normals with uniform, area, angle and Max weights and crease splitting (SCENE_FORMAT.md "Vertex normals").
+// Vertex normals with uniform, area, angle and Max weights and crease splitting (docs/FORMAT.md "Vertex normals").
 // Computed in object space in double precision. Each triangle corner gets an index into a list of fan normals:
 // corners joined across non-crease edges around a vertex share one fan. A fan whose weighted sum is zero (all its
 // faces degenerate) stores the zero vector (the renderer then uses the geometric normal).

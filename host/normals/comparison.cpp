@@ -1,5 +1,5 @@
-// The normal-weighting comparison runner, its CSV and table, and the convergence ladder (issue 3,
-// docs/NORMALS.md "The comparison").
+// The normal-weighting comparison runner, its CSV and table, and the convergence ladder
+// (docs/NORMALS.md "The comparison").
 #include "normals/comparison.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The normal-weighting comparison runner (issue 3, docs/NORMALS.md): for one mesh (an analytic surface with true
+// The normal-weighting comparison runner (docs/NORMALS.md): for one mesh (an analytic surface with true
 // normals, or a mesh file compared against the mean of the schemes), every requested scheme's error statistics and
 // time, OpenMesh's default as the "openmesh" row, the CSV and the printed table, and the convergence ladder.
 #pragma once
@@ -65,7 +65,7 @@ struct ComparisonResult {
 
 ComparisonResult run_comparison(const ComparisonInput& input, const ComparisonOptions& options);
 
-// The CSV of issue 3: header "surface,tessellation,vertices,scheme,mean_deg,rms_deg,p95_deg,max_deg,nan_count,
+// The CSV: header "surface,tessellation,vertices,scheme,mean_deg,rms_deg,p95_deg,max_deg,nan_count,
 // ms_per_mvert" and one line per row. nan_count counts NaN and zero-length normals (neither is a usable normal).
 std::string csv_header();
 std::string csv_rows(const ComparisonResult& result);

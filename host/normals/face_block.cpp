@@ -1,4 +1,4 @@
-// The vectorised loops of the vertex-normal weightings (SCENE_FORMAT.md "Vertex normals", issue 3 "fast"): gather a
+// The vectorised loops of the vertex-normal weightings (docs/FORMAT.md "Vertex normals", docs/NORMALS.md "Measured"): gather a
 // block of faces into structure-of-arrays, run the shared face_core over it (normals and weights, or the corner
 // contributions w * n), fix up faces outside the direct range with the scalar kernel; and the batched unit_or_zero.
 // Compiled three times (AVX-512 with 512-bit vectors, AVX2, baseline x86-64) and chosen once at run time; no clone

@@ -1,4 +1,4 @@
-// The one per-face kernel of every vertex-normal weighting (SCENE_FORMAT.md "Vertex normals"): unit face normal,
+// The one per-face kernel of every vertex-normal weighting (docs/FORMAT.md "Vertex normals"): unit face normal,
 // the contract's degeneracy test and the three corner weights, in double, from the face's own edges (so relative
 // to a local origin, its first vertex: absolute coordinates never enter a cross product). Used by the render
 // path (mesh/vertex_normals.cpp) and the comparison tool's fast path (normals/fast_normals.cpp), so both give the
@@ -22,7 +22,7 @@ using glm::dvec3;
 // used below (Max: |e1|²|e2|²|e3|² ≈ m⁶ ≤ 2^600) can overflow or underflow. Outside, the face is scaled by an exact
 // power of two first (face_kernel_scaled).
 inline constexpr double kernel_small = 0x1p-100, kernel_large = 0x1p100;
-// SCENE_FORMAT.md: degenerate when |c| <= 1e-12 |e1| |e2|, tested squared.
+// docs/FORMAT.md: degenerate when |c| <= 1e-12 |e1| |e2|, tested squared.
 inline constexpr double degenerate_ratio_sq = 1e-24;
 
 // atan2(y, x) for y > 0 (the corner angle from |e1 x e2| and e1 . e2): Cephes' atan (Moshier; rational 4/5

@@ -1,5 +1,5 @@
-// Fast, deterministic per-vertex normals and the robust fallback of the comparison tool (issue 3,
-// docs/NORMALS.md "Degenerate faces"), on the render path's per-face kernel (SCENE_FORMAT.md "Vertex normals").
+// Fast, deterministic per-vertex normals and the robust fallback of the comparison tool
+// (docs/NORMALS.md "Degenerate faces"), on the render path's per-face kernel (docs/FORMAT.md "Vertex normals").
 #include "normals/fast_normals.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The comparison tool's vertex normals (issue 3, docs/NORMALS.md): the render path's weightings (SCENE_FORMAT.md
+// The comparison tool's vertex normals (docs/NORMALS.md): the render path's weightings (docs/FORMAT.md
 // "Vertex normals", the same per-face kernel, the same bits) computed fast and deterministically over a
 // face-to-vertex index, threads partitioned by vertex ranges, plus the robust variant whose deterministic fallback
 // gives every vertex that lies on a face a unit normal (the render path keeps its zero fans instead).

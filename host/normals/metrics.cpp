@@ -1,4 +1,4 @@
-// Angular error and its summary statistics for the normal-weighting comparison (issue 3).
+// Angular error and its summary statistics for the normal-weighting comparison (docs/NORMALS.md "Error metrics").
 #include "normals/metrics.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Error metrics of the normal-weighting comparison (issue 3, docs/NORMALS.md "Error metrics"): the angle between
+// Error metrics of the normal-weighting comparison (docs/NORMALS.md "Error metrics"): the angle between
 // two normals as atan2(|a x b|, a . b) in double (acos loses about 1e-6 degrees near zero) and its summary.
 #pragma once
 #include <cstddef>

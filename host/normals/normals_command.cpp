@@ -1,4 +1,4 @@
-// "phongcl normals": the normal-weighting comparison runs of issue 3 (docs/NORMALS.md): a table and CSV of each
+// "phongcl normals": the normal-weighting comparison runs (docs/NORMALS.md): a table and CSV of each
 // scheme's angular error and speed on an analytic surface or a mesh file, the convergence ladder, and a contact
 // sheet of renders (one per scheme, the same kernels as "render") with difference heat maps.
 #include "normals/normals_command.h"

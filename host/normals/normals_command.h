@@ -1,4 +1,4 @@
-// The "phongcl normals" subcommand (issue 3, docs/NORMALS.md): registers its options with CLI11 and sets `action`
+// The "phongcl normals" subcommand (docs/NORMALS.md): registers its options with CLI11 and sets `action`
 // to the function main() runs when the subcommand was given.
 #pragma once
 #include <functional>

@@ -1,4 +1,4 @@
-// OpenMesh peer of the normal-weighting comparison (issue 3): the library's default vertex normals, timed, and
+// OpenMesh peer of the normal-weighting comparison (docs/NORMALS.md): the library's default vertex normals, timed, and
 // phongcl's weightings on its halfedge structure (cross-check). OpenMesh types stay in this file.
 #include "normals/openmesh_peer.h"
 

@@ -1,4 +1,4 @@
-// The OpenMesh peer of the normal-weighting comparison (issue 3): OpenMesh's own update_face_normals() +
+// The OpenMesh peer of the normal-weighting comparison (docs/NORMALS.md): OpenMesh's own update_face_normals() +
 // update_vertex_normals() (the unweighted mean of unit face normals), timed like phongcl's schemes, and phongcl's
 // weightings written on OpenMesh's halfedge structure (a circulator-based cross-check of the fast path's
 // topology). OpenMesh types stay in openmesh_peer.cpp.

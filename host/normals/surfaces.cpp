@@ -1,4 +1,4 @@
-// Analytic sphere, torus and ellipsoid meshes with closed-form normals (issue 3 "Surfaces", docs/NORMALS.md): the
+// Analytic sphere, torus and ellipsoid meshes with closed-form normals (docs/NORMALS.md "Surfaces"): the
 // torus on a (u, v) grid, sphere and ellipsoid on a pole-free cube sphere; jitter, diagonals and 1-to-3 splits are
 // drawn in parameter space, so every vertex lies exactly on the surface (before the offset), which Max's exactness
 // on a sphere needs.

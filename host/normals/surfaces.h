@@ -1,4 +1,4 @@
-// Analytic test surfaces of the normal-weighting comparison (issue 3, docs/NORMALS.md "Surfaces"): sphere, torus
+// Analytic test surfaces of the normal-weighting comparison (docs/NORMALS.md "Surfaces"): sphere, torus
 // and ellipsoid with closed-form normals, tessellated regularly or irregularly in parameter space (the sphere and
 // ellipsoid as a pole-free cube sphere), every vertex mapped exactly onto the surface, then moved by an offset.
 // Positions are double.

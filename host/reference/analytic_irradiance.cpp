@@ -1,4 +1,4 @@
-// Closed-form irradiance from Lambertian polygon and disk emitters (SCENE_FORMAT.md "Lights", area lights), the
+// Closed-form irradiance from Lambertian polygon and disk emitters (docs/FORMAT.md "Lights", area lights), the
 // exact values that area-light renders converge to. See analytic_irradiance.h for the formulas and sources.
 #include "reference/analytic_irradiance.h"
 

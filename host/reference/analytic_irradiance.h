@@ -1,4 +1,4 @@
-// Closed forms for tests (SCENE_FORMAT.md "Lights", area lights): the irradiance E at a receiver point from a
+// Closed forms for tests (docs/FORMAT.md "Lights", area lights): the irradiance E at a receiver point from a
 // uniformly emitting Lambertian emitter of unit radiance. With the contract's sample weights, the sum over an area
 // light's samples of I_i k / r^2 is a Monte Carlo estimate of exactly this E (times the radiance), so a white
 // diffuse surface lit by one area light (kd = 1, ks = 0, no ambient, no shadow) has pixel value L_e * E.

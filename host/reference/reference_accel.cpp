@@ -1,4 +1,4 @@
-// The reference renderer's double-precision watertight ray/triangle test and median-split BVH (SCENE_FORMAT.md
+// The reference renderer's double-precision watertight ray/triangle test and median-split BVH (docs/FORMAT.md
 // "Shading" closest hits, "Lights" shadow rays). Independent of host/bvh/ and the kernels by design.
 #include "reference/reference_accel.h"
 

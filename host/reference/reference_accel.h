@@ -1,4 +1,4 @@
-// The reference renderer's own double-precision ray casting (SCENE_FORMAT.md "Shading" and "Lights": closest hits
+// The reference renderer's own double-precision ray casting (docs/FORMAT.md "Shading" and "Lights": closest hits
 // for camera rays, any hits for shadow rays): a watertight ray/triangle test and a median-split BVH. Shares no code
 // with host/bvh/ or the kernels on purpose, so that the kernels are checked against an independent implementation.
 #pragma once

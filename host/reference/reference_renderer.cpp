@@ -1,4 +1,4 @@
-// The double-precision CPU reference renderer: SCENE_FORMAT.md "Camera" (supersampling included), "Shading",
+// The double-precision CPU reference renderer: docs/FORMAT.md "Camera" (supersampling included), "Shading",
 // "Anisotropic highlights" and the shading and shadow parts of "Lights", evaluated straight from the contract's
 // formulas over SceneGeometry and ExpandedLights. The oracle
 // the kernels are compared with; it uses only reference/reference_accel.h for ray casting.
@@ -31,7 +31,7 @@ using glm::dvec3;
 // rule does not change when the scene is moved or scaled. Evaluated in double, in world coordinates.
 dvec3 offset_origin(const dvec3& p, const dvec3& n, double m) { return p + std::ldexp(m, -18) * n; }
 double max_abs(const dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-// SCENE_FORMAT.md "Lights": shadow hits closer to the light than 1e-4 r are ignored.
+// docs/FORMAT.md "Lights": shadow hits closer to the light than 1e-4 r are ignored.
 constexpr double light_gap = 1e-4;
 
 
@@ -63,7 +63,7 @@ struct Surface {
   dvec3 axis{0.0};                        // then the object's world axis a
 };
 
-// SCENE_FORMAT.md "Anisotropic highlights": spec = max(0, N.H)^e, H = normalize(l + v), T = normalize(a - (a.N)N),
+// docs/FORMAT.md "Anisotropic highlights": spec = max(0, N.H)^e, H = normalize(l + v), T = normalize(a - (a.N)N),
 // B = N x T, t = H.T, b = H.B, e = su + (sv - su) b^2 / (t^2 + b^2); e = (su + sv)/2 where |a - (a.N)N| <= 1e-6 or
 // t^2 + b^2 = 0; spec = 0 where l + v = 0. Written out here from the format, in double.
 double anisotropic_spec(const Anisotropy& an, const dvec3& a, const dvec3& n, const dvec3& l, const dvec3& v) {
@@ -108,7 +108,7 @@ bool blocked(const Context& ctx, const ShadowOrigin& so, const dvec3& l, const L
   return ctx.accel.any_hit(ray, 0.0, tmax);
 }
 
-// SCENE_FORMAT.md "Shading": the sum over all light samples (in sample order) of
+// docs/FORMAT.md "Shading": the sum over all light samples (in sample order) of
 // kd I k / r^2 + ks I spec / r^2 at point p with unit shading normal n and unit view vector v, shadows included.
 dvec3 direct_lighting(const Context& ctx, const dvec3& p, const dvec3& n, const dvec3& v, const Surface& m,
                       const ShadowOrigin& so) {
@@ -162,7 +162,7 @@ dvec3 direct_lighting(const Context& ctx, const dvec3& p, const dvec3& n, const 
   return sum;
 }
 
-// The linear colour of one camera ray (SCENE_FORMAT.md "Camera" gives the ray, "Shading" the rest).
+// The linear colour of one camera ray (docs/FORMAT.md "Camera" gives the ray, "Shading" the rest).
 dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
   const SceneGeometry& g = ctx.geometry;
   const ref::Ray ray(ctx.eye, dir);
@@ -250,7 +250,7 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
   const ref::Accel accel(geometry.positions, geometry.triangles);
   PHONGCL_CHECK(geometry.objects.size() == scene.objects.size(), "reference renderer: one ObjectInfo per object");
   Context ctx{scene, geometry, lights, accel, cam.eye, {}, {}};
-  // SCENE_FORMAT.md "Anisotropic highlights": a = normalize(M3 axis), M3 the 3x3 part of the object's transform.
+  // docs/FORMAT.md "Anisotropic highlights": a = normalize(M3 axis), M3 the 3x3 part of the object's transform.
   for (std::size_t i = 0; i < geometry.objects.size(); ++i) {
     const Material& m = scene.materials[geometry.objects[i].material];
     dvec3 a(0.0);
@@ -265,14 +265,14 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
     for (std::uint32_t v : t) ctx.fan_magnitude[v] = std::max(ctx.fan_magnitude[v], m);
   }
 
-  // SCENE_FORMAT.md "Camera", in double.
+  // docs/FORMAT.md "Camera", in double.
   const dvec3 f = glm::normalize(cam.target - cam.eye);
   const dvec3 r = glm::normalize(glm::cross(f, cam.up));
   const dvec3 u = glm::cross(r, f);
   const double ty = std::tan(cam.fov_y * (M_PI / 180.0) / 2.0);
   const double tx = ty * static_cast<double>(cam.width) / static_cast<double>(cam.height);
 
-  // SCENE_FORMAT.md "Camera": with supersampling k, the mean of the k^2 rays through (x + (i + 0.5)/k,
+  // docs/FORMAT.md "Camera": with supersampling k, the mean of the k^2 rays through (x + (i + 0.5)/k,
   // y + (j + 0.5)/k); k = 1 is the pixel centre.
   const int k = scene.render.supersampling;
   PHONGCL_CHECK(k >= 1 && k <= 16, "reference renderer: supersampling out of range");

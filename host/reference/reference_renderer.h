@@ -1,4 +1,4 @@
-// The double-precision CPU reference renderer: SCENE_FORMAT.md "Camera", "Shading", "Lights" (shadows included)
+// The double-precision CPU reference renderer: docs/FORMAT.md "Camera", "Shading", "Lights" (shadows included)
 // evaluated in double over the same SceneGeometry and light samples the kernels get. It shares no code with the
 // kernels or with bvh/: its own ray/triangle test and its own acceleration structure. The oracle the kernels are
 // tested against.

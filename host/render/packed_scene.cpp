@@ -132,7 +132,7 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
     po.anisotropic = m.anisotropic ? 1u : 0u;
     p.objects.push_back(po);
     if (p.features.anisotropy) {
-      // SCENE_FORMAT.md "Anisotropic highlights": a = normalize(M3 axis), M3 the 3x3 part of the object's transform
+      // docs/FORMAT.md "Anisotropic highlights": a = normalize(M3 axis), M3 the 3x3 part of the object's transform
       // applied as to a direction (not the normals' inverse transpose), in double, then rounded.
       PclAnisotropy pa{};
       if (m.anisotropic) {

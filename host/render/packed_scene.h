@@ -41,7 +41,7 @@ struct PackedScene {
   glm::vec4 ambient{0.0f}, background{0.0f};
 };
 
-// The camera of SCENE_FORMAT.md "Camera", computed in double and stored as float, its eye relative to origin.
+// The camera of docs/FORMAT.md "Camera", computed in double and stored as float, its eye relative to origin.
 PclCamera pack_camera(const Camera& camera, const glm::dvec3& origin);
 
 PackedScene pack_scene(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights,

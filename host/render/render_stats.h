@@ -1,4 +1,4 @@
-// What a render measured: counts and phase times, reported by --stats (issue 2).
+// What a render measured: counts and phase times, reported by --stats (README "Commands").
 #pragma once
 #include <cstdint>
 #include <string>

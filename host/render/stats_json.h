@@ -1,4 +1,4 @@
-// The --stats JSON of a render (issue 2's field list), written atomically (temporary name, then rename).
+// The --stats JSON of a render (fields listed in the README, "Commands"), written atomically (temporary name, then rename).
 #pragma once
 #include <filesystem>
 #include <optional>

@@ -1,5 +1,5 @@
-// The scene model's behaviour: object transforms (SCENE_FORMAT.md "Objects", `transform`), command-line overrides
-// of issue 2 and the format's spellings of the enumerations (SCENE_FORMAT.md "Keys").
+// The scene model's behaviour: object transforms (docs/FORMAT.md "Objects", `transform`), command-line overrides
+// (--width, --samples, ...) and the format's spellings of the enumerations (docs/FORMAT.md "Keys").
 #include "scene/scene.h"
 
 #include <cmath>
@@ -77,7 +77,7 @@ bool Scene::has_sampled_lights() const {
 }
 
 void apply_overrides(Scene& scene, const SceneOverrides& overrides) {
-  // The same ranges as the scene format's keys (SCENE_FORMAT.md "Keys"); 0 means "keep".
+  // The same ranges as the scene format's keys (docs/FORMAT.md "Keys"); 0 means "keep".
   constexpr int max_size = 16384;
   constexpr std::uint32_t max_samples = 16777216;
   if (overrides.width < 0 || overrides.width > max_size)

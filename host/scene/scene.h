@@ -1,4 +1,4 @@
-// The scene model: plain structs for everything SCENE_FORMAT.md version 1 describes. The JSON reader
+// The scene model: plain structs for everything docs/FORMAT.md version 1 describes. The JSON reader
 // (scene/scene_reader.h) fills them; nothing downstream sees JSON. Values are in the format's units (angles in
 // degrees) and double precision; paths are resolved against the scene file's folder.
 #pragma once
@@ -28,10 +28,10 @@ struct RenderSettings {
   bool shadows = true;
   dvec3 ambient{0.0}, background{0.0};
   SpecularModel specular_model = SpecularModel::phong;
-  int supersampling = 1;  // k: k x k camera rays per pixel, box-filtered (SCENE_FORMAT.md "Camera")
+  int supersampling = 1;  // k: k x k camera rays per pixel, box-filtered (docs/FORMAT.md "Camera")
 };
 
-// SCENE_FORMAT.md "Anisotropic highlights": the exponents along and across the object-space axis.
+// docs/FORMAT.md "Anisotropic highlights": the exponents along and across the object-space axis.
 struct Anisotropy {
   dvec3 axis{1.0, 0.0, 0.0};  // object space, non-zero (not normalised)
   double shininess_u = 1.0, shininess_v = 1.0;
@@ -46,7 +46,7 @@ struct Material {
   Anisotropy anisotropy;
 };
 
-// SCENE_FORMAT.md "transform": M = T * Rz(c) * Ry(b) * Rx(a) * S for rotate [a, b, c] (degrees).
+// docs/FORMAT.md "Objects": M = T * Rz(c) * Ry(b) * Rx(a) * S for rotate [a, b, c] (degrees).
 struct Transform {
   dvec3 scale{1.0}, rotate{0.0}, translate{0.0};
   glm::dmat4 matrix() const;        // M
@@ -114,7 +114,7 @@ struct Scene {
   bool has_sampled_lights() const;  // any area or volume light
 };
 
-// Command-line overrides of issue 2: --width/--height, --samples/--sampling for every area and volume light.
+// Command-line overrides: --width/--height, --samples/--sampling for every area and volume light.
 struct SceneOverrides {
   int width = 0, height = 0;  // 0: keep
   std::uint32_t samples = 0;  // 0: keep

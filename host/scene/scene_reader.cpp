@@ -1,4 +1,4 @@
-// The scene file reader: JSON text -> Scene, checking every key of SCENE_FORMAT.md "Keys" (type, default, range)
+// The scene file reader: JSON text -> Scene, checking every key of docs/FORMAT.md "Keys" (type, default, range)
 // and naming the file and the JSON path (RFC 6901 pointer) of anything wrong. The JSON types stay in this file.
 #include "scene/scene_reader.h"
 
@@ -244,7 +244,7 @@ class JsonObject {
     return out;
   }
 
-  // Optional keys with their defaults (SCENE_FORMAT.md "Keys", column "default").
+  // Optional keys with their defaults (docs/FORMAT.md "Keys", column "default").
   bool boolean_or(const char* key, bool fallback) const { return has(key) ? at(key).boolean() : fallback; }
   dvec3 colour_or(const char* key, dvec3 fallback) const { return has(key) ? at(key).colour() : fallback; }
   dvec3 vec3_or(const char* key, dvec3 fallback) const { return has(key) ? at(key).vec3() : fallback; }
@@ -256,7 +256,7 @@ class JsonObject {
 
 JsonObject JsonValue::object(std::initializer_list<const char*> allowed) const { return JsonObject(*this, allowed); }
 
-// The degeneracy test of SCENE_FORMAT.md "Vertex normals": |a x b| <= 1e-12 |a| |b| is treated as parallel (zero
+// The degeneracy test of docs/FORMAT.md "Vertex normals": |a x b| <= 1e-12 |a| |b| is treated as parallel (zero
 // area), so that no frame or normal is built from a cross product that is pure rounding noise.
 bool parallel(const dvec3& a, const dvec3& b) {
   const double cross = glm::length(glm::cross(a, b));
@@ -301,7 +301,7 @@ RenderSettings read_render(const JsonValue& value) {
   return render;
 }
 
-// SCENE_FORMAT.md "Anisotropic highlights": axis (object space, non-zero), shininess_u and shininess_v (> 0).
+// docs/FORMAT.md "Anisotropic highlights": axis (object space, non-zero), shininess_u and shininess_v (> 0).
 Anisotropy read_anisotropy(const JsonValue& value) {
   const JsonObject obj = value.object({"axis", "shininess_u", "shininess_v"});
   Anisotropy a;
@@ -321,7 +321,7 @@ Material read_material(const std::string& name, const JsonValue& value) {
   m.shininess = obj.has("shininess") ? obj.at("shininess").positive_number() : 1.0;
   m.vertex_colors = obj.boolean_or("vertex_colors", false);
   if (obj.has("anisotropy")) {
-    // The two exponents replace shininess, so a material giving both would be ambiguous (SCENE_FORMAT.md "Keys").
+    // The two exponents replace shininess, so a material giving both would be ambiguous (docs/FORMAT.md "Keys").
     if (obj.has("shininess"))
       obj.at("shininess").fail("a material with \"anisotropy\" must not give \"shininess\" (its exponents are "
                                "anisotropy.shininess_u and anisotropy.shininess_v)");
@@ -458,7 +458,7 @@ Light read_light(const JsonValue& value) {
       const JsonObject obj = value.object({"type", "direction", "intensity"});
       light.direction = obj.at("direction").direction();
       light.intensity = obj.at("intensity").colour();
-      light.inverse_square = false;  // SCENE_FORMAT.md "Lights": no 1/r^2 for a directional light
+      light.inverse_square = false;  // docs/FORMAT.md "Lights": no 1/r^2 for a directional light
       break;
     }
     case LightType::spot: {

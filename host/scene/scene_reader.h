@@ -1,4 +1,4 @@
-// Reads a scene file of SCENE_FORMAT.md version 1 into the Scene model, validating every key: unknown keys, wrong
+// Reads a scene file of docs/FORMAT.md version 1 into the Scene model, validating every key: unknown keys, wrong
 // types and out-of-range values throw InputError naming the file and the JSON path ("scene.json: /objects/1/shading:
 // expected one of flat, gouraud, phong").
 #pragma once

@@ -1,5 +1,5 @@
-// The built-in shapes of SCENE_FORMAT.md "Objects" (quad, icosphere, box) as indexed meshes with shared vertices in
-// object space, and their exact normals for normals: "file" (SCENE_FORMAT.md "Vertex normals", last item).
+// The built-in shapes of docs/FORMAT.md "Objects" (quad, icosphere, box) as indexed meshes with shared vertices in
+// object space, and their exact normals for normals: "file" (docs/FORMAT.md "Vertex normals", last item).
 #include "scene/shapes.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The built-in shapes of SCENE_FORMAT.md "Objects": quad, icosphere, box as indexed meshes with shared vertices, in
+// The built-in shapes of docs/FORMAT.md "Objects": quad, icosphere, box as indexed meshes with shared vertices, in
 // object space (before the object's transform), and their exact normals for normals: "file".
 #pragma once
 #include "mesh/tri_mesh.h"
