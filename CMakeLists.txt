@@ -84,24 +84,32 @@ set_target_properties(phongcl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 if(PHONGCL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  file(GLOB_RECURSE PHONGCL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
-  add_executable(phongcl_tests ${PHONGCL_TEST_SOURCES})
-  target_link_libraries(phongcl_tests PRIVATE phongcl_core GTest::gtest GTest::gtest_main)
-  target_compile_definitions(phongcl_tests PRIVATE
+  include(GoogleTest)
+  # tests/ by kind, one executable and one CTest label each: unit (no OpenCL device needed, so `ctest -L unit` runs
+  # anywhere), device (the kernels on an OpenCL device: PoCL here; without a platform they fail, never skip), cli
+  # (runs the phongcl binary).
+  set(PHONGCL_TEST_KINDS unit device cli)
+  set(PHONGCL_TEST_DEFINITIONS
     PHONGCL_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/data/reference" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
-    PHONGCL_BINARY="$<TARGET_FILE:phongcl>")
+    PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # Only the test that compares the copy of the conformance references with their published original knows where
   # that lies (beside the repository; absent in a clone on its own, and the test then skips).
   set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/unit/test_reference_copy.cpp PROPERTIES
     COMPILE_DEFINITIONS PHONGCL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
-  add_dependencies(phongcl_tests phongcl)
-  include(GoogleTest)
-  gtest_discover_tests(phongcl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  foreach(_kind IN LISTS PHONGCL_TEST_KINDS)
+    file(GLOB_RECURSE _sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${_kind}/*.cpp)
+    add_executable(phongcl_${_kind}_tests ${_sources})
+    target_link_libraries(phongcl_${_kind}_tests PRIVATE phongcl_core GTest::gtest GTest::gtest_main)
+    target_compile_definitions(phongcl_${_kind}_tests PRIVATE ${PHONGCL_TEST_DEFINITIONS})
+    gtest_discover_tests(phongcl_${_kind}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${_kind})
+  endforeach()
+  target_compile_definitions(phongcl_cli_tests PRIVATE PHONGCL_BINARY="$<TARGET_FILE:phongcl>")
+  add_dependencies(phongcl_cli_tests phongcl)
 endif()
 
-# The sanitizer job's test binary (.ci/sanitize): the host tests alone, linked against the core without the modules
-# that need an OpenCL device (cl, render, bench, the normals command that renders through them, Embree's builder),
-# so that the ASan build compiles only what those tests use.
+# The sanitizer job's test binary (.ci/sanitize): the unit tests (tests/unit/), linked against the core without the
+# modules that need an OpenCL device (cl, render, bench, the normals command that renders through them, Embree's
+# builder), so that the ASan build compiles only what those tests use.
 if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
   set(_host_sources ${PHONGCL_CORE_SOURCES})
   list(FILTER _host_sources EXCLUDE REGEX "/host/(cl|render|bench)/")
@@ -113,15 +121,10 @@ if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
   target_compile_options(phongcl_host PUBLIC -Wall -Wextra -fno-math-errno)
   target_link_libraries(phongcl_host PUBLIC glm::glm OpenMeshCore OpenMeshTools OpenImageIO::OpenImageIO
                         nlohmann_json::nlohmann_json Threads::Threads)
-  set(_host_tests ${PHONGCL_TEST_SOURCES})
-  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_device_[a-z_]+|test_geometry|device_support)\\.cpp$")
-  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli|test_conformance)\\.cpp$")
+  file(GLOB_RECURSE _host_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
   add_executable(phongcl_host_tests ${_host_tests})
   target_link_libraries(phongcl_host_tests PRIVATE phongcl_host GTest::gtest GTest::gtest_main)
-  # The test suite's own folders (PHONGCL_REFERENCE_DIR, PHONGCL_DATA_DIR), not the phongcl binary it does not run.
-  get_target_property(_test_defs phongcl_tests COMPILE_DEFINITIONS)
-  list(FILTER _test_defs EXCLUDE REGEX "^PHONGCL_BINARY=")
-  target_compile_definitions(phongcl_host_tests PRIVATE ${_test_defs})
+  target_compile_definitions(phongcl_host_tests PRIVATE ${PHONGCL_TEST_DEFINITIONS})
 endif()
 
 if(PHONGCL_FUZZ)

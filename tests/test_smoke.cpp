@@ -1,3 +1,0 @@
-// Placeholder so the test target exists while modules land.
-#include <gtest/gtest.h>
-TEST(Smoke, Builds) { EXPECT_EQ(1 + 1, 2); }
