@@ -12,8 +12,8 @@
 
 #include "core/error.h"
 #include "mesh/mesh_io.h"
+#include "mesh/shapes.h"
 #include "mesh/vertex_normals.h"
-#include "scene/shapes.h"
 
 namespace phongcl {
 namespace {

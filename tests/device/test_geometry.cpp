@@ -2,7 +2,7 @@
 #include "test_geometry.h"
 
 #include "device_support.h"
-#include "scene/shapes.h"
+#include "mesh/shapes.h"
 
 namespace phongcl::test {
 

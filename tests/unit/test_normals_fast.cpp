@@ -15,8 +15,8 @@
 #include <unistd.h>
 
 #include "mesh/mesh_io.h"
+#include "mesh/shapes.h"
 #include "mesh/vertex_normals.h"
-#include "scene/shapes.h"
 #include "normals/face_kernel.h"
 #include "normals/fast_normals.h"
 #include "normals/metrics.h"

@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "core/error.h"
-#include "scene/shapes.h"
+#include "mesh/shapes.h"
 
 namespace phongcl {
 namespace {

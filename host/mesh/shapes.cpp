@@ -1,6 +1,6 @@
 // The built-in shapes of docs/FORMAT.md "Objects" (quad, icosphere, box) as indexed meshes with shared vertices in
 // object space, and their exact normals for normals: "file" (docs/FORMAT.md "Vertex normals", last item).
-#include "scene/shapes.h"
+#include "mesh/shapes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +26,7 @@ TriMesh make_icosphere(const glm::dvec3& center, double radius, int subdivisions
   PHONGCL_CHECK(subdivisions >= 0 && subdivisions <= 8, "icosphere subdivisions out of range");
   // The icosahedron with vertices (+-1, +-phi, 0), (0, +-1, +-phi), (+-phi, 0, +-1) on the unit sphere, in the
   // vertex order and face list of A. Kahler, "Creating an icosphere mesh in code" (2009), which is counter-clockwise
-  // seen from outside (outward normals; tests/test_shapes.cpp checks every face of every level).
+  // seen from outside (outward normals; tests/unit/test_shapes.cpp checks every face of every level).
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<glm::dvec3> unit = {
       {-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},   // 0..3:  (+-1, +-phi, 0)
