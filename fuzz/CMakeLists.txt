@@ -14,6 +14,7 @@ add_library(phongcl_fuzz_readers STATIC
   ${CMAKE_SOURCE_DIR}/host/mesh/off_reader.cpp
   ${CMAKE_SOURCE_DIR}/host/mesh/ply_reader.cpp
   ${CMAKE_SOURCE_DIR}/host/mesh/stl_reader.cpp
+  ${CMAKE_SOURCE_DIR}/host/scene/json_validation.cpp
   ${CMAKE_SOURCE_DIR}/host/scene/scene.cpp
   ${CMAKE_SOURCE_DIR}/host/scene/scene_reader.cpp)
 target_include_directories(phongcl_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})

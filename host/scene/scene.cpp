@@ -1,11 +1,12 @@
 // The scene model's behaviour: object transforms (docs/FORMAT.md "Objects", `transform`), command-line overrides
-// (--width, --samples, ...) and the format's spellings of the enumerations (docs/FORMAT.md "Keys").
+// (--width, --samples, ...) and the enumerations' names, from the format's table of spellings (scene/spellings.h).
 #include "scene/scene.h"
 
 #include <cmath>
 #include <string>
 
 #include "core/error.h"
+#include "scene/spellings.h"
 
 namespace phongcl {
 namespace {
@@ -95,54 +96,10 @@ void apply_overrides(Scene& scene, const SceneOverrides& overrides) {
   }
 }
 
-const char* to_string(Shading shading) {
-  switch (shading) {
-    case Shading::flat: return "flat";
-    case Shading::gouraud: return "gouraud";
-    case Shading::phong: return "phong";
-  }
-  return "?";
-}
-
-const char* to_string(NormalWeighting weighting) {
-  switch (weighting) {
-    case NormalWeighting::uniform: return "uniform";
-    case NormalWeighting::area: return "area";
-    case NormalWeighting::angle: return "angle";
-    case NormalWeighting::max: return "max";
-    case NormalWeighting::file: return "file";
-  }
-  return "?";
-}
-
-const char* to_string(Sampling sampling) {
-  switch (sampling) {
-    case Sampling::grid: return "grid";
-    case Sampling::stratified: return "stratified";
-    case Sampling::random: return "random";
-    case Sampling::halton: return "halton";
-    case Sampling::sobol: return "sobol";
-  }
-  return "?";
-}
-
-const char* to_string(LightType type) {
-  switch (type) {
-    case LightType::point: return "point";
-    case LightType::directional: return "directional";
-    case LightType::spot: return "spot";
-    case LightType::area: return "area";
-    case LightType::volume: return "volume";
-  }
-  return "?";
-}
-
-const char* to_string(SpecularModel model) {
-  switch (model) {
-    case SpecularModel::phong: return "phong";
-    case SpecularModel::blinn: return "blinn";
-  }
-  return "?";
-}
+const char* to_string(Shading shading) { return spelling_of(shading_spellings, shading); }
+const char* to_string(NormalWeighting weighting) { return spelling_of(normal_weighting_spellings, weighting); }
+const char* to_string(Sampling sampling) { return spelling_of(sampling_spellings, sampling); }
+const char* to_string(LightType type) { return spelling_of(light_type_spellings, type); }
+const char* to_string(SpecularModel model) { return spelling_of(specular_model_spellings, model); }
 
 }  // namespace phongcl
