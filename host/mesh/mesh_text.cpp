@@ -1,16 +1,35 @@
-// Shared pieces of the strict mesh readers (mesh/mesh_text.h): messages naming the file and line or byte, strict
-// number parsing, line and token splitting, the shared face rule.
+// Shared pieces of the strict mesh readers (mesh/mesh_text.h): opening checks, messages naming the file and line or
+// byte, strict number parsing, line and token splitting, the shared face rule.
 #include "mesh/mesh_text.h"
 
 #include <algorithm>
 #include <cfloat>
 #include <charconv>
 #include <cmath>
+#include <cctype>
 #include <cstdlib>
+#include <fstream>
+#include <system_error>
 
 #include "core/error.h"
 
 namespace phongcl::mesh_text {
+
+void check_readable(const std::filesystem::path& file) {
+  const auto fail_file = [&](const char* why) { throw InputError(file.string() + ": cannot open the mesh: " + why); };
+  std::error_code ec;
+  const auto st = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(st)) fail_file("no such file");
+  if (std::filesystem::is_directory(st)) fail_file("it is a folder");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail_file("not readable");
+}
+
+std::string lower_extension(const std::filesystem::path& file) {
+  std::string s = file.extension().string();
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
 
 void fail(const Source& src, const std::string& what) {
   throw InputError(src.name.string() + ": " + what);

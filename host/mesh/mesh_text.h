@@ -24,6 +24,12 @@ struct Source {
 [[noreturn]] void fail_line(const Source& src, std::size_t line, const std::string& what);  // "NAME: line N: what"
 [[noreturn]] void fail_byte(const Source& src, std::size_t byte, const std::string& what);  // "NAME: byte N: what"
 
+// A missing file, a folder or an unreadable file: InputError "FILE: cannot open the mesh: ..." (OpenMesh would
+// return false without saying why).
+void check_readable(const std::filesystem::path& file);
+// The file's extension in lower case, with its dot (".off").
+std::string lower_extension(const std::filesystem::path& file);
+
 // At most 40 characters of s in single quotes, non-printable bytes as '?', for messages.
 std::string quoted(std::string_view s);
 
