@@ -12,7 +12,8 @@
 //                                                   normals": exact for vertices whose neighbours lie on a sphere)
 // A face with |(p1 - p0) x (p2 - p0)| <= 1e-12 |p1 - p0| |p2 - p0| is degenerate: weight 0, never a crease.
 // The per-face work (normal, degeneracy, weights; the angle through a Cephes atan instead of libm's atan2) is the
-// shared kernel of normals/face_kernel.h, computed from the face's edges in double (a local origin at p0).
+// scalar kernel of mesh/face_weights.h, one face at a time, computed from the face's edges in double (a local origin
+// at p0). The comparison tool runs the same kernel vectorised (normals/face_block.cpp); nothing here depends on it.
 //
 // Fans: the corners of a vertex joined across non-crease interior edges (union-find over corners, edges found by
 // sorting 64-bit edge keys, so no adjacency structure and no OpenMesh circulators). Choices where the contract is
@@ -31,7 +32,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "normals/face_kernel.h"
+#include "mesh/face_weights.h"
 
 namespace phongcl {
 namespace {
@@ -80,21 +81,15 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
   for (const auto& t : T)
     PHONGCL_CHECK(t[0] < nv && t[1] < nv && t[2] < nv, "triangle index out of range");
 
-  // Unit face normals (zero for degenerate faces) and the corner weights: the shared kernel (normals/face_kernel.h),
-  // so the comparison tool's fast path gives the same bits.
+  // Unit face normals (zero for degenerate faces) and the corner weights, face by face (mesh/face_weights.h).
   std::vector<dvec3> face_normal(nt);
   std::vector<double> weight(3 * nt);
-  normals_detail::FaceBlock block;
-  for (std::size_t first = 0; first < nt; first += normals_detail::face_block_size) {
-    const std::size_t count = std::min(normals_detail::face_block_size, nt - first);
-    normals_detail::face_block(weighting, P.data(), nv, T.data(), nullptr, first, count, block);
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t f = first + i;
-      face_normal[f] = dvec3(block.nx[i], block.ny[i], block.nz[i]);
-      weight[3 * f] = block.w0[i];
-      weight[3 * f + 1] = block.w1[i];
-      weight[3 * f + 2] = block.w2[i];
-    }
+  for (std::size_t f = 0; f < nt; ++f) {
+    const face_weights::FaceResult r = face_weights::face_kernel(weighting, P[T[f][0]], P[T[f][1]], P[T[f][2]]);
+    face_normal[f] = r.normal;
+    weight[3 * f] = r.w[0];
+    weight[3 * f + 1] = r.w[1];
+    weight[3 * f + 2] = r.w[2];
   }
 
   CornerNormals out;
@@ -179,7 +174,7 @@ CornerNormals compute_vertex_normals(const TriMesh& mesh, NormalWeighting weight
   // Weighted sums in corner order, then normalised (zero stays exactly zero).
   out.normals.assign(out.fan_vertex.size(), dvec3(0.0));
   for (std::size_t c = 0; c < 3 * nt; ++c) out.normals[fan_of_corner[c]] += weight[c] * face_normal[c / 3];
-  for (auto& n : out.normals) n = normals_detail::unit_or_zero(n);
+  for (auto& n : out.normals) n = face_weights::unit_or_zero(n);
 
   out.corners.resize(nt);
   for (std::size_t f = 0; f < nt; ++f)
@@ -205,7 +200,7 @@ CornerNormals file_normals(const TriMesh& mesh) {
     if (fan[v] == none) continue;
     fan[v] = static_cast<std::uint32_t>(out.fan_vertex.size());
     out.fan_vertex.push_back(static_cast<std::uint32_t>(v));
-    out.normals.push_back(normals_detail::unit_or_zero(mesh.normals[v]));
+    out.normals.push_back(face_weights::unit_or_zero(mesh.normals[v]));
   }
   out.corners.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) out.corners.push_back({fan[t[0]], fan[t[1]], fan[t[2]]});

@@ -14,6 +14,8 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include "core/error.h"
+#include "mesh/face_weights.h"
 #include "mesh/mesh_io.h"
 #include "mesh/shapes.h"
 #include "mesh/vertex_normals.h"
@@ -122,8 +124,8 @@ TEST(NormalsFast, OneThreadScatterPlanOnHighValenceFans) {
 
 TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
   // The face loops are compiled for AVX-512, AVX2 and baseline x86-64 (no FMA, fp-contract off); each clone the CPU
-  // runs must give the baseline's bits, for every scheme, on the fast path (face products, batched normalisation)
-  // and the render path (face blocks): an irregular torus, an irregular sphere at 1e6, and faces outside the direct
+  // runs must give the baseline's bits, for every scheme, on the fast path (face products, batched normalisation):
+  // an irregular torus, an irregular sphere at 1e6, and faces outside the direct
   // range (edges of 1e-40 and 1e40, redone by the scalar kernel, and a non-finite one) among ordinary ones.
   SurfaceSpec torus;
   torus.kind = SurfaceKind::torus;
@@ -154,11 +156,9 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
   const TriMesh meshes[] = {make_surface(torus).mesh, make_surface(sphere).mesh, odd, backwards};
   using normals_detail::VectorIsa;
   struct Result {
-    std::vector<dvec3> fast, render;
+    std::vector<dvec3> fast;
   };
-  const auto run = [&](const TriMesh& m, NormalWeighting w) {
-    return Result{fast(m, w), compute_vertex_normals(m, w, 180.0).normals};
-  };
+  const auto run = [&](const TriMesh& m, NormalWeighting w) { return Result{fast(m, w)}; };
   ASSERT_TRUE(normals_detail::select_vector_isa(VectorIsa::baseline));
   std::vector<Result> expected;
   for (const TriMesh& m : meshes)
@@ -174,7 +174,6 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
         SCOPED_TRACE(to_string(w));
         const Result r = run(m, w);
         EXPECT_TRUE(same_bits(r.fast, expected[k].fast));
-        EXPECT_TRUE(same_bits(r.render, expected[k].render));
         ++k;
       }
   }
@@ -183,6 +182,86 @@ TEST(NormalsFast, EveryVectorCloneGivesTheBaselineBits) {
   // and says so.
   if (clones == 0) GTEST_SKIP() << "this CPU runs only the baseline clone: nothing to compare";
   std::printf("compared %d vector clone(s) with the baseline, now %s\n", clones, normals_detail::active_vector_isa());
+}
+
+// The render path (compute_vertex_normals: mesh/face_weights.h one face at a time, no vector code) and the
+// comparison tool's fast path (normals/face_block.cpp, in each instruction-set clone the CPU runs) give the same
+// bits: every face's unit normal and three weights, and every vertex normal at crease 180 (one fan per used vertex;
+// an unused vertex is zero on the fast path and has no fan on the render path). On every CGAL mesh the reader takes
+// and on the analytic surfaces, regular and irregular, at the origin and moved to 1e6.
+TEST(NormalsFast, RenderPathAndEveryVectorCloneGiveTheSameBits) {
+  std::vector<std::pair<std::string, TriMesh>> meshes;
+  for (const auto& entry : std::filesystem::directory_iterator(PHONGCL_DATA_DIR "/cgal")) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl") continue;
+    try {
+      meshes.emplace_back(entry.path().filename().string(), load_mesh(entry.path()));
+    } catch (const InputError&) {
+      continue;  // face-less or malformed files are refused by the reader: nothing to compare
+    }
+  }
+  ASSERT_GT(meshes.size(), 50u) << "CGAL's meshes in data/cgal (data/fetch_meshes.sh)";
+  for (const SurfaceKind kind : {SurfaceKind::sphere, SurfaceKind::torus, SurfaceKind::ellipsoid})
+    for (const Tessellation tess : {Tessellation::regular, Tessellation::irregular})
+      for (const double offset : {0.0, 1e6}) {
+        SurfaceSpec spec;
+        spec.kind = kind;
+        spec.tessellation = tess;
+        spec.resolution = 16;
+        spec.offset = offset;
+        meshes.emplace_back("surface", make_surface(spec).mesh);
+      }
+  using normals_detail::VectorIsa;
+  std::vector<VectorIsa> isas;
+  for (const VectorIsa isa : {VectorIsa::baseline, VectorIsa::avx2, VectorIsa::avx512})
+    if (normals_detail::select_vector_isa(isa)) isas.push_back(isa);
+  ASSERT_TRUE(normals_detail::select_vector_isa(VectorIsa::best));
+  std::size_t faces = 0;
+  for (const auto& [name, m] : meshes) {
+    SCOPED_TRACE(name);
+    for (const NormalWeighting w : schemes) {
+      SCOPED_TRACE(to_string(w));
+      const CornerNormals render = compute_vertex_normals(m, w, 180.0);
+      for (const VectorIsa isa : isas) {
+        ASSERT_TRUE(normals_detail::select_vector_isa(isa));
+        SCOPED_TRACE(normals_detail::active_vector_isa());
+        // Per face: the tool's block loop against the render path's scalar kernel.
+        bool faces_same = true;
+        normals_detail::FaceBlock block;
+        const std::size_t nt = m.triangles.size();
+        for (std::size_t first = 0; first < nt; first += normals_detail::face_block_size) {
+          const std::size_t count = std::min(normals_detail::face_block_size, nt - first);
+          normals_detail::face_block(w, m.positions.data(), m.positions.size(), m.triangles.data(), nullptr, first,
+                                     count, block);
+          for (std::size_t i = 0; i < count; ++i) {
+            const auto& t = m.triangles[first + i];
+            const face_weights::FaceResult r = face_weights::face_kernel(w, m.positions[t[0]], m.positions[t[1]],
+                                                                         m.positions[t[2]]);
+            const double got[6] = {block.nx[i], block.ny[i], block.nz[i], block.w0[i], block.w1[i], block.w2[i]};
+            const double want[6] = {r.normal.x, r.normal.y, r.normal.z, r.w[0], r.w[1], r.w[2]};
+            faces_same = faces_same && std::memcmp(got, want, sizeof got) == 0;
+          }
+        }
+        EXPECT_TRUE(faces_same);
+        // Per vertex: the fast path's sums against the render path's fans.
+        const std::vector<dvec3> n = fast(m, w);
+        ASSERT_EQ(n.size(), m.positions.size());
+        std::vector<char> used(n.size(), 0);
+        bool vertices_same = true;
+        for (std::size_t f = 0; f < render.normals.size(); ++f) {
+          used[render.fan_vertex[f]] = 1;
+          const dvec3& got = n[render.fan_vertex[f]];
+          vertices_same = vertices_same && std::memcmp(&got, &render.normals[f], sizeof(dvec3)) == 0;
+        }
+        for (std::size_t v = 0; v < n.size(); ++v) vertices_same = vertices_same && (used[v] || n[v] == dvec3(0.0));
+        EXPECT_TRUE(vertices_same);
+      }
+      faces += m.triangles.size();
+    }
+  }
+  ASSERT_TRUE(normals_detail::select_vector_isa(VectorIsa::best));
+  std::printf("%zu meshes, %zu faces x %zu clone(s): the same bits on both paths\n", meshes.size(), faces / 4,
+              isas.size());
 }
 
 TEST(NormalsFast, FaceLoopsNeverReadPastTheLastVertex) {
