@@ -30,7 +30,8 @@ find_package(Threads REQUIRED)
 # Embree 3 (Debian's libembree-dev) is optional: the CPU peers of `phongcl bench` (bench/embree_peer.h).
 find_package(embree 3 QUIET)
 
-# Debian 12's OpenImageIO target lists /usr/include/opencv4, which does not exist: drop it (DESIGN.md).
+# Debian 12's OpenImageIO target lists /usr/include/opencv4, which does not exist, and the generate step
+# fails: drop it.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 if(_oiio_inc)
   list(FILTER _oiio_inc EXCLUDE REGEX "opencv4")
@@ -46,7 +47,7 @@ endif()
 
 configure_file(${CMAKE_SOURCE_DIR}/cmake/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
 
-# Kernel sources are embedded into the binary as strings keyed by their path below kernels/ (DESIGN.md).
+# Kernel sources are embedded into the binary as strings keyed by their path below kernels/ (cl/kernel_source.h).
 file(GLOB_RECURSE PHONGCL_KERNEL_FILES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
 set(PHONGCL_EMBED_CPP ${CMAKE_BINARY_DIR}/generated/embedded_kernels.cpp)
@@ -57,17 +58,44 @@ add_custom_command(
   DEPENDS ${PHONGCL_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
   COMMENT "Embedding OpenCL kernels")
 
-file(GLOB_RECURSE PHONGCL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp)
-list(REMOVE_ITEM PHONGCL_CORE_SOURCES ${CMAKE_SOURCE_DIR}/host/main.cpp)
+# Two libraries. phongcl_core: the renderer, from the scene file to the image (core, scene, mesh, lights, bvh, render,
+# cl, image, reference, and every folder of host/ added later). phongcl_tools: the tools built on it, the normal-
+# weighting comparison (host/normals) and bench and sweep (host/bench). phongcl_tools links phongcl_core, never the
+# reverse: a core file that calls into a tool fails to link (phongcl_core_link_check below), and one that includes a
+# tool header fails the layering check (cmake/check_layering.cmake). host/main.cpp, the command line, links both.
+set(PHONGCL_TOOL_DIRS bench normals sweep)
+file(GLOB_RECURSE PHONGCL_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp)
+list(REMOVE_ITEM PHONGCL_HOST_SOURCES ${CMAKE_SOURCE_DIR}/host/main.cpp)
+list(JOIN PHONGCL_TOOL_DIRS "|" _tool_dirs)
+list(JOIN PHONGCL_TOOL_DIRS "," _tool_dirs_comma)
+set(PHONGCL_CORE_SOURCES ${PHONGCL_HOST_SOURCES})
+list(FILTER PHONGCL_CORE_SOURCES EXCLUDE REGEX "^${CMAKE_SOURCE_DIR}/host/(${_tool_dirs})/")
+set(PHONGCL_TOOL_SOURCES ${PHONGCL_HOST_SOURCES})
+list(FILTER PHONGCL_TOOL_SOURCES INCLUDE REGEX "^${CMAKE_SOURCE_DIR}/host/(${_tool_dirs})/")
+
+# What every library of host/ compiles with (the sanitizer job's phongcl_host too).
+add_library(phongcl_settings INTERFACE)
+target_include_directories(phongcl_settings INTERFACE ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
+target_compile_definitions(phongcl_settings INTERFACE GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL _USE_MATH_DEFINES)
+target_compile_options(phongcl_settings INTERFACE -Wall -Wextra -fno-math-errno)
+
 add_library(phongcl_core STATIC ${PHONGCL_CORE_SOURCES} ${PHONGCL_EMBED_CPP} ${CMAKE_BINARY_DIR}/generated/version.cpp)
-target_include_directories(phongcl_core PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
 target_compile_definitions(phongcl_core PUBLIC
-  CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=200 CL_HPP_ENABLE_EXCEPTIONS
-  GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL _USE_MATH_DEFINES
-  PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_compile_options(phongcl_core PUBLIC -Wall -Wextra -fno-math-errno)
-target_link_libraries(phongcl_core PUBLIC OpenCL::OpenCL glm::glm OpenMeshCore OpenMeshTools
+  CL_HPP_TARGET_OPENCL_VERSION=300 CL_HPP_MINIMUM_OPENCL_VERSION=200 CL_HPP_ENABLE_EXCEPTIONS)
+target_link_libraries(phongcl_core PUBLIC phongcl_settings OpenCL::OpenCL glm::glm OpenMeshCore OpenMeshTools
                       OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
+# The render path's vertex normals (mesh/face_weights.h, one face at a time) give the same bits as the comparison
+# tool's vector clones (normals/face_block.cpp) only if neither contracts a * b + c into an FMA.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/host/mesh/vertex_normals.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)
+
+add_library(phongcl_tools STATIC ${PHONGCL_TOOL_SOURCES})
+target_link_libraries(phongcl_tools PUBLIC phongcl_core)
+# The vector clones of the face loops: no FMA (the same bits as the scalar kernel), and -fno-trapping-math so that
+# GCC may execute both sides of the kernel's selects, which its vectoriser needs (no result changes: only the
+# unused floating-point exception flags may differ).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/host/normals/face_block.cpp PROPERTIES COMPILE_OPTIONS
+                            "-ffp-contract=off;-fno-trapping-math")
 
 if(embree_FOUND)
   target_link_libraries(phongcl_core PUBLIC embree)
@@ -78,8 +106,26 @@ else()
 endif()
 
 add_executable(phongcl host/main.cpp)
-target_link_libraries(phongcl PRIVATE phongcl_core)
+target_link_libraries(phongcl PRIVATE phongcl_tools phongcl_core)
 set_target_properties(phongcl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The core links on its own: every object of phongcl_core in one executable, with no tool beside it. A core file
+# that calls a function of phongcl_tools leaves an undefined reference here and the build fails.
+add_executable(phongcl_core_link_check ${CMAKE_SOURCE_DIR}/cmake/core_link_check.cpp)
+target_link_libraries(phongcl_core_link_check PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,phongcl_core>")
+
+# No core file includes a tool header, no mesh/ file includes normals/, no scene/ file includes mesh/: checked on
+# every build that touches host/ (and by CTest, Layering.*).
+file(GLOB_RECURSE _host_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.h ${CMAKE_SOURCE_DIR}/host/*.cpp)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/layering.stamp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DTOOL_DIRS=${_tool_dirs_comma}
+          -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_BINARY_DIR}/layering.stamp
+  DEPENDS ${_host_files} ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake
+  COMMENT "Checking the layering of host/" VERBATIM)
+add_custom_target(phongcl_layering ALL DEPENDS ${CMAKE_BINARY_DIR}/layering.stamp)
+add_dependencies(phongcl_core phongcl_layering)
 
 if(PHONGCL_BUILD_TESTS)
   enable_testing()
@@ -99,28 +145,42 @@ if(PHONGCL_BUILD_TESTS)
   foreach(_kind IN LISTS PHONGCL_TEST_KINDS)
     file(GLOB_RECURSE _sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${_kind}/*.cpp)
     add_executable(phongcl_${_kind}_tests ${_sources})
-    target_link_libraries(phongcl_${_kind}_tests PRIVATE phongcl_core GTest::gtest GTest::gtest_main)
+    target_link_libraries(phongcl_${_kind}_tests PRIVATE phongcl_tools GTest::gtest GTest::gtest_main)
     target_compile_definitions(phongcl_${_kind}_tests PRIVATE ${PHONGCL_TEST_DEFINITIONS})
     gtest_discover_tests(phongcl_${_kind}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${_kind})
   endforeach()
   target_compile_definitions(phongcl_cli_tests PRIVATE PHONGCL_BINARY="$<TARGET_FILE:phongcl>")
   add_dependencies(phongcl_cli_tests phongcl)
+
+  # The layering check on host/ itself, and on small trees that each break one rule (tests/unit/layering/), so
+  # that the check is known to catch what it is for.
+  add_test(NAME Layering.HostFollowsTheLayers
+           COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DTOOL_DIRS=${_tool_dirs_comma}
+                   -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+  set_tests_properties(Layering.HostFollowsTheLayers PROPERTIES LABELS unit)
+  foreach(_case mesh_includes_normals scene_includes_mesh core_includes_tool)
+    add_test(NAME Layering.Catches_${_case}
+             COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}/tests/unit/layering/${_case}
+                     -DTOOL_DIRS=${_tool_dirs_comma} -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+    file(STRINGS ${CMAKE_SOURCE_DIR}/tests/unit/layering/${_case}/expected.txt _expected)
+    set_tests_properties(Layering.Catches_${_case} PROPERTIES LABELS unit WILL_FAIL TRUE)
+    add_test(NAME Layering.Names_${_case}
+             COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}/tests/unit/layering/${_case}
+                     -DTOOL_DIRS=${_tool_dirs_comma} -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+    set_tests_properties(Layering.Names_${_case} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${_expected}")
+  endforeach()
 endif()
 
 # The sanitizer job's test binary (.ci/sanitize): the unit tests (tests/unit/), linked against the core without the
 # modules that need an OpenCL device (cl, render, bench, the normals command that renders through them, Embree's
 # builder), so that the ASan build compiles only what those tests use.
 if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
-  set(_host_sources ${PHONGCL_CORE_SOURCES})
+  set(_host_sources ${PHONGCL_HOST_SOURCES})
   list(FILTER _host_sources EXCLUDE REGEX "/host/(cl|render|bench)/")
   list(FILTER _host_sources EXCLUDE REGEX "/(normals/normals_command|bvh/embree_builder)\\.cpp$")
   add_library(phongcl_host STATIC ${_host_sources} ${CMAKE_BINARY_DIR}/generated/version.cpp)
-  target_include_directories(phongcl_host PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
-  target_compile_definitions(phongcl_host PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL _USE_MATH_DEFINES
-                             PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_compile_options(phongcl_host PUBLIC -Wall -Wextra -fno-math-errno)
-  target_link_libraries(phongcl_host PUBLIC glm::glm OpenMeshCore OpenMeshTools OpenImageIO::OpenImageIO
-                        nlohmann_json::nlohmann_json Threads::Threads)
+  target_link_libraries(phongcl_host PUBLIC phongcl_settings glm::glm OpenMeshCore OpenMeshTools
+                        OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json Threads::Threads)
   file(GLOB_RECURSE _host_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
   add_executable(phongcl_host_tests ${_host_tests})
   target_link_libraries(phongcl_host_tests PRIVATE phongcl_host GTest::gtest GTest::gtest_main)

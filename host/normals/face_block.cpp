@@ -1,14 +1,12 @@
-// The vectorised loops of the vertex-normal weightings (docs/FORMAT.md "Vertex normals", docs/NORMALS.md "Measured"): gather a
-// block of faces into structure-of-arrays, run the shared face_core over it (normals and weights, or the corner
-// contributions w * n), fix up faces outside the direct range with the scalar kernel; and the batched unit_or_zero.
-// Compiled three times (AVX-512 with 512-bit vectors, AVX2, baseline x86-64) and chosen once at run time; no clone
-// may contract a * b + c into an FMA (AVX-512 implies FMA in GCC, hence fp-contract=off), so all give the same bits
-// as the scalar face_kernel and unit_or_zero.
-// -fno-trapping-math lets GCC execute both sides of the kernel's selects (the vectoriser needs that); it changes no
-// result: IEEE operations round the same, only the (unused) floating-point exception flags may differ.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-trapping-math", "fp-contract=off")
-#endif
+// The vectorised loops of the vertex-normal weightings (docs/FORMAT.md "Vertex normals", docs/NORMALS.md "Measured"),
+// the comparison tool's fast path: gather a block of faces into structure-of-arrays, run the render path's face_core
+// (mesh/face_weights.h) over it (normals and weights, or the corner contributions w * n), fix up faces outside the
+// direct range with the scalar kernel; and the batched unit_or_zero. Compiled three times (AVX-512 with 512-bit
+// vectors, AVX2, baseline x86-64) and chosen once at run time; no clone may contract a * b + c into an FMA
+// (AVX-512 implies FMA in GCC), so all give the same bits as the scalar face_kernel and unit_or_zero.
+// CMakeLists.txt compiles this file with -ffp-contract=off (no FMA) and -fno-trapping-math, which lets GCC execute
+// both sides of the kernel's selects (the vectoriser needs that); it changes no result: IEEE operations round the
+// same, only the (unused) floating-point exception flags may differ.
 #include <atomic>
 #include <cmath>
 #include <type_traits>

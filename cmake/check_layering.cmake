@@ -1,0 +1,48 @@
+# The layering of host/ (cmake -DROOT=<source dir> [-DTOOL_DIRS=bench,normals,sweep] -P check_layering.cmake):
+#   - the core (every folder of host/ that is not a tool, folders added later included) includes no tool header;
+#   - no file of host/mesh/ includes normals/ (the render path's normals are its own, mesh/face_weights.h);
+#   - no file of host/scene/ includes mesh/ (the data flows scene -> meshes, never back).
+# host/main.cpp, the command line, may include both. Fails, listing every offending #include, if any is found. Run
+# at build time (target phongcl_layering) and by CTest (Layering.*), which also runs it on trees that break each rule.
+if(NOT ROOT)
+  message(FATAL_ERROR "check_layering.cmake: give -DROOT=<folder holding host/>")
+endif()
+if(NOT TOOL_DIRS)
+  set(TOOL_DIRS bench normals sweep)
+endif()
+string(REPLACE "," ";" TOOL_DIRS "${TOOL_DIRS}")  # given as bench,normals,sweep (a ';' would split the command)
+file(GLOB_RECURSE _files RELATIVE ${ROOT}/host ${ROOT}/host/*.h ${ROOT}/host/*.hpp ${ROOT}/host/*.cpp)
+set(_violations 0)
+foreach(_file IN LISTS _files)
+  if(_file STREQUAL "main.cpp" OR NOT _file MATCHES "/")
+    continue()  # the command line (host/main.cpp) links everything
+  endif()
+  string(REGEX REPLACE "/.*" "" _dir "${_file}")
+  list(FIND TOOL_DIRS "${_dir}" _is_tool)
+  file(STRINGS ${ROOT}/host/${_file} _includes REGEX "^[ \t]*#[ \t]*include[ \t]*\"[^\"]+\"")
+  foreach(_line IN LISTS _includes)
+    string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" _header "${_line}")
+    if(NOT _header MATCHES "/")
+      continue()
+    endif()
+    string(REGEX REPLACE "/.*" "" _to "${_header}")
+    list(FIND TOOL_DIRS "${_to}" _to_tool)
+    set(_why "")
+    if(_dir STREQUAL "mesh" AND _to STREQUAL "normals")
+      set(_why "a mesh/ file includes normals/ (the render path must not depend on the comparison tool)")
+    elseif(_dir STREQUAL "scene" AND _to STREQUAL "mesh")
+      set(_why "a scene/ file includes mesh/ (scene -> meshes, never back)")
+    elseif(_is_tool EQUAL -1 AND NOT _to_tool EQUAL -1)
+      set(_why "a core file includes a tool header (phongcl_core never depends on phongcl_tools)")
+    endif()
+    if(_why)
+      message(NOTICE "layering: host/${_file} includes \"${_header}\": ${_why}")
+      math(EXPR _violations "${_violations} + 1")
+    endif()
+  endforeach()
+endforeach()
+if(_violations GREATER 0)
+  message(FATAL_ERROR "layering: ${_violations} include(s) against the layering of host/ (cmake/check_layering.cmake)")
+endif()
+message(STATUS "layering: ${ROOT}/host: no core file includes a tool (${TOOL_DIRS}), no mesh/ file normals/, "
+               "no scene/ file mesh/")
