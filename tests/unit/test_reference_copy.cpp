@@ -25,7 +25,7 @@ std::string bytes_of(const fs::path& file) {
 std::set<fs::path> files_below(const fs::path& root) {
   std::set<fs::path> out;
   for (const auto& e : fs::recursive_directory_iterator(root))
-    if (fs::is_regular_file(e.path()) || fs::is_symlink(e.path())) out.insert(fs::relative(e.path(), root));
+    if (fs::is_regular_file(e.path()) || fs::is_symlink(e.path())) out.insert(e.path().lexically_relative(root));
   return out;
 }
 
