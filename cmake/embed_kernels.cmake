@@ -1,4 +1,5 @@
-# Writes OUT: a C++ table {path below kernels/, text} of every .cl and .h file under ROOT (DESIGN.md: kernels embedded).
+# Writes OUT: a C++ table {path below kernels/, text} of every .cl and .h file under ROOT
+# (the kernels are embedded in the binary).
 file(GLOB_RECURSE files RELATIVE ${ROOT} ${ROOT}/*.cl ${ROOT}/*.h)
 list(SORT files)
 set(body "")

@@ -1,7 +1,7 @@
 // What each fuzz target does with one input (fuzz/README.md): the bytes go to the reader as a file's contents
 // would. A reader may accept the input or reject it with InputError (the user's input, exit code 3); anything else
 // escaping it (another exception, a crash, a sanitizer report, a hang) is a bug. Shared by the libFuzzer targets
-// and by tests/test_fuzz_regressions.cpp, which replays every input kept under fuzz/regressions/.
+// and by tests/unit/test_fuzz_regressions.cpp, which replays every input kept under fuzz/regressions/.
 #pragma once
 #include <string>
 #include <string_view>

@@ -52,7 +52,7 @@ BvhStats bvh_stats(const Bvh& bvh, const BvhBuildOptions& options = {});
 // 2013 ("Robust BVH Ray Traversal", JCGT 2(2)): the far distance is scaled by 1 + 2*gamma(3), and the box is first
 // enlarged by gamma(16) * max|corner - o| to cover the rounding of the triangle test (see bvh.cpp). Among hits at
 // equal t the lowest original triangle index wins, so the result does not depend on traversal order and equals
-// the brute-force loop bit for bit (tests/test_bvh.cpp checks this on rays aimed at interiors, edges and
+// the brute-force loop bit for bit (tests/unit/test_bvh.cpp checks this on rays aimed at interiors, edges and
 // vertices). `triangle` is the original index (not the leaf order); b1, b2 are the barycentric weights of
 // vertices 1 and 2.
 struct BvhHit {

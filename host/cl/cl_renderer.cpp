@@ -301,7 +301,7 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     std::vector<cl_uint> rays(band.pixels);
     const bool tty = opt.progress && isatty(STDERR_FILENO);
     bool progress_shown = false;
-    // Supersampling (docs/FORMAT.md "Camera"): each band runs the primary and shade stages once per sub-sample,
+    // Supersampling (SCENE_FORMAT.md "Camera"): each band runs the primary and shade stages once per sub-sample,
     // sub = j k + i in order, the shade kernel adding each to the band's colour sum on the device; the host divides
     // the sum by k^2 once. Memory stays one band's, whatever k; the order of the sum is fixed, so the bits do not
     // depend on the run or the local size. The gouraud vertex results above serve every sub-sample.

@@ -18,7 +18,7 @@ namespace {
 void check_same_size(const Image& a, const Image& b, const char* what) {
   PHONGCL_CHECK(a.rgb.size() == std::size_t(a.width) * std::size_t(a.height) * 3, "image pixel array mismatch");
   PHONGCL_CHECK(b.rgb.size() == std::size_t(b.width) * std::size_t(b.height) * 3, "image pixel array mismatch");
-  // OIIO compares images of different sizes as if padded with black (DESIGN.md): refuse instead.
+  // OIIO compares images of different sizes as if padded with black (OIIO 2.4): refuse instead.
   if (a.width != b.width || a.height != b.height)
     throw InputError(std::string(what) + ": image is " + std::to_string(a.width) + "x" + std::to_string(a.height) +
                      " but the reference is " + std::to_string(b.width) + "x" + std::to_string(b.height));

@@ -44,7 +44,7 @@ constexpr std::array<DirectionNumbers, 3> sobol_directions = {
     make_direction_numbers(2, 1, {1, 3}),
 };
 
-// Published values (Joe & Kuo's file, checked in tests/test_sampling.cpp as sequence values too).
+// Published values (Joe & Kuo's file, checked in tests/unit/test_sampling.cpp as sequence values too).
 static_assert(sobol_directions[1][1] == 0xC0000000u && sobol_directions[1][2] == 0xA0000000u);
 static_assert(sobol_directions[2][1] == 0xC0000000u && sobol_directions[2][2] == 0x60000000u);
 

@@ -1,6 +1,6 @@
 // phongcl's strict mesh readers, one per format (docs/FORMAT.md "Objects"): each reads the whole file from memory,
 // rejects whatever is malformed with an InputError naming the file and the line (text) or byte offset (binary),
-// and gives the same TriMesh OpenMesh 9 gave for every well-formed file of data/ (tests/test_mesh_io.cpp).
+// and gives the same TriMesh OpenMesh 9 gave for every well-formed file of data/ (tests/unit/test_mesh_io.cpp).
 // load_mesh() and parse_mesh() (mesh/mesh_io.h) choose among them by extension.
 #pragma once
 #include "mesh/mesh_text.h"

@@ -1,7 +1,7 @@
 // phongcl's strict reader for OFF (docs/FORMAT.md "Objects": [ST][C][N]OFF with integer or float vertex colours
 // and vertex normals; polygons fan-triangulated from their first vertex), ASCII and binary ("OFF BINARY", Geomview's
-// big-endian layout, below). Written because OpenMesh 9's OFF reader, measured on this machine (DESIGN.md
-// "Platform facts" and the CGAL data set):
+// big-endian layout, below). Written because OpenMesh 9's OFF reader, measured on this machine (Debian 12,
+// the CGAL data set):
 //   - returns true with phantom faces for a truncated file and true with zero faces after a bad number, and names
 //     no line;
 //   - does not know comments: the six CGAL files that open with a "# Output of a CGAL tool" block, and
@@ -14,7 +14,7 @@
 // The reader keeps OpenMesh's semantics otherwise: coordinates are rounded to float exactly as OpenMesh 9 stores
 // them (it parses into Vec3f), faces with fewer than three or repeated vertices are dropped as OpenMesh's importer
 // drops them, and tokens after a face's indices (face colours) are ignored. Anything after the last face the
-// header declares is an error (a count that disagrees with the body). tests/test_mesh_io.cpp checks that it
+// header declares is an error (a count that disagrees with the body). tests/unit/test_mesh_io.cpp checks that it
 // agrees with OpenMesh on every CGAL OFF file OpenMesh reads correctly.
 #include <algorithm>
 #include <cfloat>

@@ -1,4 +1,4 @@
-// The scene-wide kernel specialisation (DESIGN.md "Kernels: embedded, specialised, cached"): which features a scene
+// The scene-wide kernel specialisation (a scene compiles only the features it uses): which features a scene
 // uses, as -D PHONGCL_X=0|1 defines. Per-object data (material, shading mode) stays data.
 #pragma once
 #include <string>

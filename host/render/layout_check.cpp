@@ -1,5 +1,5 @@
-// Host-side static checks of the struct layout shared with the kernels (kernels/shared/types.h, DESIGN.md "Host and
-// kernels share one struct header"). The device side is checked by the layout_probe kernel in the device tests.
+// Host-side static checks of the struct layout shared with the kernels (kernels/shared/types.h, the one header of
+// structs shared by host and kernels). The device side is checked by the layout_probe kernel in the device tests.
 #include <cstddef>
 
 #include "kernels/shared/types.h"

@@ -1,6 +1,6 @@
 // BVH traversal on the device equals a brute-force loop over every triangle (same primitive, same t, bitwise), for
 // 10,000 rays per mesh aimed at triangle interiors, edges and vertices; and rays aimed at the surface of a closed
-// mesh never slip through it (watertightness). DESIGN.md "Tests: Differential / Robustness".
+// mesh never slip through it (watertightness).
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -1,6 +1,7 @@
 // Every example scene of data/scenes/ rendered by the kernels agrees with the double-precision CPU reference
 // (host/reference/) within 1e-4 + 1e-4 |ref| per channel on at least 99.9 % of pixels, with no non-finite pixel.
-// Rendered at reduced size (the samples of each light as the scene gives them) to keep the suite fast; `phongcl render SCENE --oracle` runs the same check at full size.
+// Rendered at reduced size (the samples of each light as the scene gives them) to keep the suite fast;
+// `phongcl render SCENE --oracle` runs the same check at full size.
 #include <gtest/gtest.h>
 
 #include "device_support.h"

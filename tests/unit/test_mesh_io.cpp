@@ -208,7 +208,7 @@ TEST(MeshIo, PlyFloatColoursAreUsedAsTheyAre) {
 }
 
 TEST(MeshIo, StlMergesVerticesAndStoresNoColoursOrNormals) {
-  // OpenMesh sets garbage colour/normal flags for STL (DESIGN.md): neither may be reported.
+  // OpenMesh sets garbage colour/normal flags for STL (measured with OpenMesh 9): neither may be reported.
   const auto f = write_file("t.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
                                      "vertex 0 1 0\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\n"
                                      "vertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n");

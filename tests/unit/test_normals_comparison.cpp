@@ -238,7 +238,8 @@ TEST(NormalsComparison, MeshFileComparesAgainstTheMean) {
 
 TEST(NormalsComparison, ConvergenceOrders) {
   // A small ladder (resolutions 8 ... 64, 3 halvings; the CLI default is 5 levels): on the regular torus uniform,
-  // area and angle converge at second order, on the irregular one every scheme at first order (the bands of docs/NORMALS.md "Measured").
+  // area and angle converge at second order, on the irregular one every scheme at first order (the bands of
+  // docs/NORMALS.md "Measured").
   ComparisonOptions opt;
   opt.repeat = 1;
   opt.schemes = {"uniform", "area", "angle", "max"};

@@ -1,5 +1,6 @@
 // The example scenes of data/scenes/ together use every key of docs/FORMAT.md's key table and every value of each
-// enumerated key (at least eight scenes, together covering every key of the format). Reads the JSON directly, so a key the reader silently ignored would still be seen here.
+// enumerated key (at least eight scenes, together covering every key of the format). Reads the JSON directly, so a
+// key the reader silently ignored would still be seen here.
 #include <gtest/gtest.h>
 
 #include <fstream>
