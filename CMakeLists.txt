@@ -135,6 +135,12 @@ if(PHONGCL_BUILD_TESTS)
   # anywhere), device (the kernels on an OpenCL device: PoCL here; without a platform they fail, never skip), cli
   # (runs the phongcl binary).
   set(PHONGCL_TEST_KINDS unit device cli)
+  # A test file left directly in tests/ would belong to no executable and never run: refuse it.
+  file(GLOB _stray_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  if(_stray_tests)
+    message(FATAL_ERROR "tests/ holds test files of no kind (${_stray_tests}): move each into tests/unit/ (no "
+                        "OpenCL), tests/device/ (OpenCL device) or tests/cli/ (runs the phongcl binary)")
+  endif()
   set(PHONGCL_TEST_DEFINITIONS
     PHONGCL_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/tests/data/reference" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
     PHONGCL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
