@@ -1,4 +1,4 @@
-/* Anisotropic highlights, SCENE_FORMAT.md "Anisotropic highlights": the specular exponent of Ashikhmin and Shirley
+/* Anisotropic highlights, docs/FORMAT.md "Anisotropic highlights": the specular exponent of Ashikhmin and Shirley
    (2000, "An Anisotropic Phong BRDF Model", J. Graphics Tools 5(2), eq. 4) without their normalisation and Fresnel
    factors, about the tangent T that the object's axis projects to on the shading normal. Only programs with
    PHONGCL_ANISOTROPY=1 include this file (phongcl.cl). The light loop (lighting.cl) uses it for

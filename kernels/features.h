@@ -1,4 +1,4 @@
-/* The scene-wide specialisation (DESIGN.md "Kernels: embedded, specialised, cached"): every PHONGCL_* feature
+/* The scene-wide specialisation (host/render/kernel_features.h): every PHONGCL_* feature
    define must be given a value 0 or 1 by the host (host/render/kernel_features.cpp); a missing one is an error. */
 #ifndef PHONGCL_FEATURES_H
 #define PHONGCL_FEATURES_H

@@ -75,6 +75,6 @@ inline float intersect_box(const RayPre* r, __global const PclBvhNode* node, flo
   float leave = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax));
   /* Conservative by 2^-19 relative (~16 ulps) on both ends: a triangle hit exactly at a box corner (a ray through a
      vertex) must never lose its leaf to rounding, or the closest hit would depend on the tree (the test of
-     1 + 2 gamma(3) alone, Ize 2013, missed such hits in tests/test_device_bvh.cpp). */
+     1 + 2 gamma(3) alone, Ize 2013, missed such hits in tests/device/test_device_bvh.cpp). */
   return (enter - fabs(enter) * 0x1p-19f <= leave + fabs(leave) * 0x1p-19f) ? enter : INFINITY;
 }

@@ -3,7 +3,8 @@
    else (the same triangle test, the same tree, the same per-sample terms).
    - PHONGCL_PACKETS=1, the production variant: 16 lanes, one light sample per float16 lane, the 16 shadow rays of
      a chunk traced as one packet. PoCL vectorises across work-items only when a kernel has no loop, so the SIMD
-     lanes must be written out (DESIGN.md platform facts).
+     lanes must be written out (measured on PoCL 3.1: about 5 GFLOP/s per core for a loop body against
+     about 80 with explicit float16 arithmetic).
    - PHONGCL_PACKETS=0: 1 lane, every light sample on its own, through the same functions instantiated on float.
    Masks are 0 or -1 (all bits) in both: a scalar comparison gives 1, so LANE_MASK() negates it, where a vector
    comparison already gives -1 per lane; every mask that is ANDed with lane bits or counted must come from it. */

@@ -1,4 +1,4 @@
-/* Direct lighting of SCENE_FORMAT.md "Shading" and "Lights": for each point-like light sample, the Phong (or
+/* Direct lighting of docs/FORMAT.md "Shading" and "Lights": for each point-like light sample, the Phong (or
    Blinn) term kd*I*k/r^2 + ks*I*spec/r^2 with k = N.l, nothing where N.l <= 0, and a shadow ray when shadows are on;
    an anisotropic material's spec is that of "Anisotropic highlights" (anisotropy.cl). Used per pixel (flat, phong)
    and per vertex (gouraud).
@@ -9,7 +9,7 @@
 
 #define LF(f) LANE_LOAD(chunk + (f) * PCL_PACKET)
 
-/* The spot factor of SCENE_FORMAT.md "spot" in half-angle form (docs/ROBUSTNESS.md "Cones"): with u = -l and
+/* The spot factor of docs/FORMAT.md "spot" in half-angle form (docs/ROBUSTNESS.md "Cones"): with u = -l and
    the packed axis a (negated for a wide cone), q = |u - a|^2 is 2(1 - c) for a narrow cone and 2(1 + c) for a
    wide one, exact to float precision however close c is to 1 or -1, where c itself would round to +-1.
    m = sign (k - q) is then (c - cos cutoff) * 2, and t = m / w the smoothstep's argument; w <= 0: a step. */
@@ -21,7 +21,7 @@ inline lanef spot_factor(lanef m, lanef w) {
 }
 
 /* Blinn's max(0, N.H) with H = h / |h|, h = l + v (returned in hx, hy, hz), and 0 where l + v = 0
-   (SCENE_FORMAT.md "Shading"). The Blinn model and anisotropic materials share it, so that an anisotropic material
+   (docs/FORMAT.md "Shading"). The Blinn model and anisotropic materials share it, so that an anisotropic material
    with shininess_u = shininess_v gives Blinn's bits. */
 inline lanef blinn_cosine(float3 N, float3 V, lanef lx, lanef ly, lanef lz, lanef* hx, lanef* hy, lanef* hz) {
   *hx = lx + V.x;
@@ -32,7 +32,7 @@ inline lanef blinn_cosine(float3 N, float3 V, lanef lx, lanef ly, lanef lz, lane
   return select(sp, LANEF(0.0f), LANE_MASK(hl == 0.0f));
 }
 
-/* x^e for the specular term: x in [0, 1] (up to rounding), e > 0 (SCENE_FORMAT.md "Materials": shininess > 0).
+/* x^e for the specular term: x in [0, 1] (up to rounding), e > 0 (docs/FORMAT.md "Materials": shininess > 0).
    exp2(e log2 x) instead of pow(x, e), which must also handle negative, infinite and NaN arguments and a result
    to 16 ulps: measured, it makes the shading without shadows 1.5x faster, and the pixels differ from pow's by at
    most 2 float ulps (1.2e-7 relative) on every example and conformance scene (docs/KERNELS.md "Cheaper shading").
@@ -128,7 +128,7 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
     if (has_specular) {
 #if PHONGCL_ANISOTROPY
       if (p->anisotropic) {
-        /* SCENE_FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H raised to the exponent
+        /* docs/FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H raised to the exponent
            of t = H.T, b = H.B (anisotropy.cl), here from the unnormalised h = l + v (the exponent's ratio does
            not depend on the length). */
         lanef hx, hy, hz;

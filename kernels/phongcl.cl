@@ -1,6 +1,6 @@
-/* The entry points of the wavefront (DESIGN.md): primary_hits (camera rays, closest hit, hit buffer),
+/* The entry points of the wavefront (docs/KERNELS.md): primary_hits (camera rays, closest hit, hit buffer),
    gouraud_vertices (per-vertex lighting of gouraud objects), shade (per-pixel lighting and the final colour), plus
-   the probes the device tests use (layout_probe, trace_rays). SCENE_FORMAT.md "Camera" (supersampling: the host
+   the probes the device tests use (layout_probe, trace_rays). docs/FORMAT.md "Camera" (supersampling: the host
    launches primary_hits and shade once per sub-sample, PHONGCL_SUPERSAMPLING), "Shading", "Anisotropic
    highlights" (anisotropy.cl, PHONGCL_ANISOTROPY), "Lights". */
 /* No contraction of a*b - c*d into fma anywhere: the watertight triangle tests rely on the edge function of a shared
@@ -29,7 +29,7 @@ inline float3 light_point(const SceneRefs* s, ShadingPoint p, uint* shadow_rays)
   return direct_lighting(s, &p, shadow_rays);
 }
 
-/* The camera ray of pixel (x, y) (SCENE_FORMAT.md "Camera"). */
+/* The camera ray of pixel (x, y) (docs/FORMAT.md "Camera"). */
 inline float3 camera_direction(PclCamera cam, uint x, uint y) {
 #if PHONGCL_SUPERSAMPLING
   /* Sub-sample (i, j) = (sub % k, sub / k) of the launch passes through (x + (i + 0.5)/k, y + (j + 0.5)/k), which is
@@ -48,7 +48,7 @@ inline float3 camera_direction(PclCamera cam, uint x, uint y) {
 
 inline float3 tri_vertex(__global const float4* v, uint i) { return v[i].xyz; }
 
-/* Ray-cast every pixel: closest hit through the BVH, then the hit record of SCENE_FORMAT.md "Shading": P from the
+/* Ray-cast every pixel: closest hit through the BVH, then the hit record of docs/FORMAT.md "Shading": P from the
    barycentrics, Ng, back-face flip, the shading normal (flat: Ng, phong: normalised interpolation). */
 /* Rows [row0, row0 + rows) of the image; hits are indexed from row0 (one band of the image at a time). */
 __kernel void primary_hits(PclCamera cam, uint row0, __global const PclBvhNode* nodes, __global const float4* tri_verts,
@@ -133,7 +133,7 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
 }
 
 /* The shade kernel's output of one pixel. With supersampling, launch `cam.sub` of the band adds its sub-sample to
-   the sum of the launches before it (the box filter of SCENE_FORMAT.md "Camera"): the k^2 sub-samples are added in
+   the sum of the launches before it (the box filter of docs/FORMAT.md "Camera"): the k^2 sub-samples are added in
    launch order, sub = j k + i, the same for every run and local size; the host divides the sum by k^2. */
 inline void store_pixel(PclCamera cam, __global float4* image, uint pixel, float3 c) {
 #if PHONGCL_SUPERSAMPLING
@@ -191,7 +191,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
       float4 g = gouraud_light[2 * gouraud_slot[v] + (back ? 1 : 0)];
       float3 Lk = g.xyz;
       if (g.w < 0.0f) {
-        /* Zero vertex normal: light the vertex with the hit face's geometric normal (SCENE_FORMAT.md). */
+        /* Zero vertex normal: light the vertex with the hit face's geometric normal (docs/FORMAT.md). */
         float4 Pv4 = vpos[v];
         float3 Pv = Pv4.xyz;
         float3 kdv = kd;

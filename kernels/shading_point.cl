@@ -9,7 +9,7 @@ typedef struct {
   uint light_chunks;
 } SceneRefs;
 
-/* A point being lit (SCENE_FORMAT.md "Shading"), world space: P, the unit shading normal N and the unit geometric
+/* A point being lit (docs/FORMAT.md "Shading"), world space: P, the unit shading normal N and the unit geometric
    normal Ng (both facing the viewer; Ng decides the side of a light), the unit view vector V, the shadow-ray
    origins on each side of the surface (front: the side Ng points to), and the material's kd, ks and shininess.
    With PHONGCL_ANISOTROPY, an anisotropic material (PclObject.anisotropic) also has the tangent frame T, B of N
@@ -40,7 +40,7 @@ inline ShadingPoint shading_point(float3 P, float3 N, float3 Ng, float3 V, float
   p.ks = vload3(0, ob->ks);
   p.shininess = ob->shininess;
 #if PHONGCL_ANISOTROPY
-  /* SCENE_FORMAT.md "Anisotropic highlights": T follows this point's N (the vertex normal for gouraud). */
+  /* docs/FORMAT.md "Anisotropic highlights": T follows this point's N (the vertex normal for gouraud). */
   p.anisotropic = ob->anisotropic != 0u;
   p.shininess_v = p.shininess;
   p.T = p.B = (float3)(0.0f);

@@ -1,7 +1,7 @@
 /* Any-hit traversal of a packet of shadow rays from one origin: 16 at once (one pixel's rays to 16 light samples)
    in float16 lanes for the production variant, or one (the scalar variant), the same code at either width
    (lanes.h). PoCL only vectorises across work-items when a kernel has no loop, so the SIMD lanes here are the 16
-   rays of a packet instead (DESIGN.md platform facts). The rays of a packet leave one point towards a small light,
+   rays of a packet instead (measured on PoCL 3.1). The rays of a packet leave one point towards a small light,
    so they are coherent and visit nearly the same nodes. Triangle test: the edge-function (Pluecker) form used by
    Embree's "pluecker" intersector, with vertices taken relative to the ray origin; an edge shared by two triangles
    gives exactly negated edge functions in both (the same subtraction, the same sum, the cross product is exactly

@@ -1,4 +1,4 @@
-// Shared pieces of phongcl's strict mesh readers (SCENE_FORMAT.md "Objects"): the file's bytes and name, errors that
+// Shared pieces of phongcl's strict mesh readers (docs/FORMAT.md "Objects"): the file's bytes and name, errors that
 // name the file and the line or byte offset (InputError, exit code 3), number parsing that accepts only what the
 // whole token spells as a finite number, lines split into whitespace tokens, and the face rules every reader shares
 // (fan triangulation from the first vertex; faces OpenMesh's importer drops are dropped). Internal to host/mesh/.
@@ -23,6 +23,12 @@ struct Source {
 [[noreturn]] void fail(const Source& src, const std::string& what);                         // "NAME: what"
 [[noreturn]] void fail_line(const Source& src, std::size_t line, const std::string& what);  // "NAME: line N: what"
 [[noreturn]] void fail_byte(const Source& src, std::size_t byte, const std::string& what);  // "NAME: byte N: what"
+
+// A missing file, a folder or an unreadable file: InputError "FILE: cannot open the mesh: ..." (OpenMesh would
+// return false without saying why).
+void check_readable(const std::filesystem::path& file);
+// The file's extension in lower case, with its dot (".off").
+std::string lower_extension(const std::filesystem::path& file);
 
 // At most 40 characters of s in single quotes, non-printable bytes as '?', for messages.
 std::string quoted(std::string_view s);

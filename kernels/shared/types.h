@@ -1,6 +1,6 @@
-/* The one header of structs shared by host C++ and OpenCL C (DESIGN.md). Only 4-byte scalars, explicit padding to
-   16-byte multiples; sizes and offsets are checked by static_assert on the host (cl/layout_check.cpp) and by a
-   probe kernel on the device (tests/test_device_layout.cpp). */
+/* The one header of structs shared by host C++ and OpenCL C. Only 4-byte scalars, explicit padding to 16-byte
+   multiples; sizes and offsets are checked by static_assert on the host (host/render/layout_check.cpp) and by a
+   probe kernel on the device (tests/device/test_device_layout.cpp). */
 #ifndef PHONGCL_SHARED_TYPES_H
 #define PHONGCL_SHARED_TYPES_H
 
@@ -49,7 +49,7 @@ typedef struct {
   pcl_uint anisotropic;   /* 1: the material has `anisotropy` (read only with PHONGCL_ANISOTROPY; PclAnisotropy) */
 } PclObject; /* 64 bytes */
 
-/* The anisotropic highlight of an object (SCENE_FORMAT.md "Anisotropic highlights"), in a buffer indexed like the
+/* The anisotropic highlight of an object (docs/FORMAT.md "Anisotropic highlights"), in a buffer indexed like the
    objects that only scenes with anisotropic materials get (zero for the others). */
 typedef struct {
   float axis[3];     /* a = normalize(M3 axis): the object's axis in world space, a unit direction */
@@ -102,7 +102,7 @@ typedef struct {
 #define PCL_LF_COUNT 16
 #define PCL_PACKET 16
 
-/* The camera of SCENE_FORMAT.md "Camera", precomputed on the host. Kernels work in camera-relative coordinates
+/* The camera of docs/FORMAT.md "Camera", precomputed on the host. Kernels work in camera-relative coordinates
    (docs/ROBUSTNESS.md): every position they get is world position - eye, rounded to float after the subtraction,
    so the eye is (0, 0, 0) in renders. */
 typedef struct {
@@ -113,7 +113,7 @@ typedef struct {
   pcl_uint width;
   pcl_uint height;
   pcl_uint samples; /* render.supersampling k: k x k camera rays per pixel (1: one ray) */
-  pcl_uint sub;     /* the sub-sample a launch traces, j k + i (SCENE_FORMAT.md "Camera"; read only with
+  pcl_uint sub;     /* the sub-sample a launch traces, j k + i (docs/FORMAT.md "Camera"; read only with
                        PHONGCL_SUPERSAMPLING) */
 } PclCamera; /* 80 bytes */
 
