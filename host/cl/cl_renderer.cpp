@@ -88,6 +88,8 @@ std::string list_devices() {
   });
 }
 
+struct BandSession;  // below: the state between begin_bands and end_bands
+
 struct ClRenderer::Impl {
   cl::Platform platform;
   cl::Device device;
@@ -96,6 +98,7 @@ struct ClRenderer::Impl {
   std::optional<std::filesystem::path> kernel_dir;
   std::map<std::string, cl::Program> programs;  // by build options
   cl::Program* current = nullptr;
+  std::unique_ptr<BandSession> bands;
 
   cl::Program& build(const std::string& options) {
     auto it = programs.find(options);
@@ -151,8 +154,6 @@ ClRenderer::ClRenderer(const DeviceSelection& sel, std::optional<std::filesystem
     return 0;
   });
 }
-
-ClRenderer::~ClRenderer() = default;
 
 std::string ClRenderer::device_name() const { return impl_->device.getInfo<CL_DEVICE_NAME>(); }
 std::string ClRenderer::platform_name() const { return impl_->platform.getInfo<CL_PLATFORM_NAME>(); }
@@ -283,74 +284,109 @@ cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const Packed
 
 }  // namespace
 
-Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderStats& stats) {
+// The state of a render between begin_bands and end_bands: the scene's buffers and one band's.
+struct BandSession {
+  const PackedScene& scene;
+  LaunchOptions options;
+  DeviceScene device;
+  BandBuffers band;
+  std::vector<cl_float4> pixels;
+  std::vector<cl_uint> rays;
+  BandSession(const cl::Context& ctx, const PackedScene& s, const LaunchOptions& opt)
+      : scene(s), options(opt), device(ctx, s), band(ctx, s, opt), pixels(band.pixels), rays(band.pixels) {}
+};
+
+ClRenderer::~ClRenderer() = default;  // here, where BandSession is complete
+
+std::uint64_t ClRenderer::begin_bands(const PackedScene& s, const LaunchOptions& opt) {
   prepare(s.features);
   return cl_guard([&] {
-    const cl::Context& ctx = impl_->context;
+    impl_->bands = std::make_unique<BandSession>(impl_->context, s, opt);
+    return gouraud_stage(impl_->context, impl_->queue, *impl_->current, s, impl_->bands->device);
+  });
+}
+
+void ClRenderer::end_bands() { impl_->bands.reset(); }
+
+BandCounts ClRenderer::render_band(std::size_t row0, std::size_t rows, float* rgb, RenderStats& stats) {
+  PHONGCL_CHECK(impl_->bands && rows > 0 && rows <= impl_->bands->band.rows, "render_band: a band of begin_bands");
+  return cl_guard([&] {
+    BandSession& b = *impl_->bands;
+    const PackedScene& s = b.scene;
     cl::CommandQueue& q = impl_->queue;
     const cl::Program& prog = *impl_->current;
-    const std::size_t W = s.camera.width, H = s.camera.height, npix = W * H;
-    DeviceScene d(ctx, s);
-    BandBuffers band(ctx, s, opt);
-
-    auto t_render = Clock::now();
-    std::uint64_t shadow_rays = gouraud_stage(ctx, q, prog, s, d);
-    Image out(static_cast<int>(W), static_cast<int>(H));
-    std::uint64_t nonfinite = 0;
-    std::vector<cl_float4> pixels(band.pixels);
-    std::vector<cl_uint> rays(band.pixels);
-    const bool tty = opt.progress && isatty(STDERR_FILENO);
-    bool progress_shown = false;
+    const std::size_t W = s.camera.width, n = W * rows;
+    BandCounts counts;
     // Supersampling (SCENE_FORMAT.md "Camera"): each band runs the primary and shade stages once per sub-sample,
     // sub = j k + i in order, the shade kernel adding each to the band's colour sum on the device; the host divides
     // the sum by k^2 once. Memory stays one band's, whatever k; the order of the sum is fixed, so the bits do not
-    // depend on the run or the local size. The gouraud vertex results above serve every sub-sample.
+    // depend on the run, the band or the local size. The gouraud vertex results of begin_bands serve every band and
+    // sub-sample.
     const std::uint32_t k = std::max<std::uint32_t>(1, s.camera.samples);
     const std::uint32_t subsamples = s.features.supersampling ? k * k : 1;
     const float sample_count = static_cast<float>(subsamples);
-    for (std::size_t row0 = 0; row0 < H; row0 += band.rows) {
-      throw_if_interrupted();
-      const std::size_t rows = std::min(band.rows, H - row0);
-      const std::size_t n = W * rows;
-      for (std::uint32_t sub = 0; sub < subsamples; ++sub) {
-        if (sub > 0) throw_if_interrupted();
-        PclCamera cam = s.camera;
-        cam.sub = sub;
-        cl::Event ep = primary_stage(q, prog, s, cam, d, band, row0, rows, opt);
-        cl::Event es = shade_stage(q, prog, s, cam, d, band, row0, rows, opt);
-        // The ray counts of each sub-sample are read and summed here (no per-pixel sum that could overflow).
-        q.enqueueReadBuffer(band.rays, CL_TRUE, 0, sizeof(cl_uint) * n, rays.data());
-        for (std::size_t i = 0; i < n; ++i) shadow_rays += rays[i];
-        stats.stage_seconds_primary.push_back(event_seconds(ep));
-        stats.stage_seconds_shade.push_back(event_seconds(es));
-      }
-      q.enqueueReadBuffer(band.image, CL_TRUE, 0, sizeof(cl_float4) * n, pixels.data());
-      for (std::size_t i = 0; i < n; ++i) {
-        for (int c = 0; c < 3; ++c) {
-          float v = pixels[i].s[c];
-          if (subsamples > 1) v /= sample_count;  // the box filter's mean
-          // No pixel is ever NaN or infinite: count and zero them (a kernel bug or overflowing input).
-          if (!std::isfinite(v)) {
-            ++nonfinite;
-            v = 0.0f;
-          }
-          out.rgb[(row0 * W + i) * 3 + c] = v;
+    for (std::uint32_t sub = 0; sub < subsamples; ++sub) {
+      if (sub > 0) throw_if_interrupted();
+      PclCamera cam = s.camera;
+      cam.sub = sub;
+      cl::Event ep = primary_stage(q, prog, s, cam, b.device, b.band, row0, rows, b.options);
+      cl::Event es = shade_stage(q, prog, s, cam, b.device, b.band, row0, rows, b.options);
+      // The ray counts of each sub-sample are read and summed here (no per-pixel sum that could overflow).
+      q.enqueueReadBuffer(b.band.rays, CL_TRUE, 0, sizeof(cl_uint) * n, b.rays.data());
+      for (std::size_t i = 0; i < n; ++i) counts.shadow_rays += b.rays[i];
+      stats.stage_seconds_primary.push_back(event_seconds(ep));
+      stats.stage_seconds_shade.push_back(event_seconds(es));
+    }
+    q.enqueueReadBuffer(b.band.image, CL_TRUE, 0, sizeof(cl_float4) * n, b.pixels.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 3; ++c) {
+        float v = b.pixels[i].s[c];
+        if (subsamples > 1) v /= sample_count;  // the box filter's mean
+        // No pixel is ever NaN or infinite: count and zero them (a kernel bug or overflowing input).
+        if (!std::isfinite(v)) {
+          ++counts.nonfinite_pixels;
+          v = 0.0f;
         }
-      }
-      if (tty && seconds_since(t_render) > 1.0) {
-        std::fprintf(stderr, "\rrendering: %3d%%", static_cast<int>(100.0 * (row0 + rows) / H));
-        std::fflush(stderr);
-        progress_shown = true;
+        rgb[i * 3 + c] = v;
       }
     }
-    if (progress_shown) std::fprintf(stderr, "\r               \r");
-    throw_if_interrupted();
-    stats.seconds.render = seconds_since(t_render);
-    stats.shadow_rays = shadow_rays;
-    stats.primary_rays = static_cast<std::uint64_t>(npix) * subsamples;
-    stats.nonfinite_pixels = nonfinite;
-    return out;
+    return counts;
   });
+}
+
+Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderStats& stats) {
+  const std::size_t W = s.camera.width, H = s.camera.height;
+  auto t_render = Clock::now();
+  std::uint64_t shadow_rays = begin_bands(s, opt);
+  struct End {
+    ClRenderer& r;
+    ~End() { r.end_bands(); }
+  } end{*this};
+  const std::size_t band_rows = impl_->bands->band.rows;
+  Image out(static_cast<int>(W), static_cast<int>(H));
+  std::uint64_t nonfinite = 0;
+  const bool tty = opt.progress && isatty(STDERR_FILENO);
+  bool progress_shown = false;
+  for (std::size_t row0 = 0; row0 < H; row0 += band_rows) {
+    throw_if_interrupted();
+    const std::size_t rows = std::min(band_rows, H - row0);
+    const BandCounts c = render_band(row0, rows, &out.rgb[row0 * W * 3], stats);
+    shadow_rays += c.shadow_rays;
+    nonfinite += c.nonfinite_pixels;
+    if (tty && seconds_since(t_render) > 1.0) {
+      std::fprintf(stderr, "\rrendering: %3d%%", static_cast<int>(100.0 * (row0 + rows) / H));
+      std::fflush(stderr);
+      progress_shown = true;
+    }
+  }
+  if (progress_shown) std::fprintf(stderr, "\r               \r");
+  throw_if_interrupted();
+  const std::uint32_t k = std::max<std::uint32_t>(1, s.camera.samples);
+  stats.seconds.render = seconds_since(t_render);
+  stats.shadow_rays = shadow_rays;
+  stats.primary_rays = static_cast<std::uint64_t>(W * H) * (s.features.supersampling ? k * k : 1);
+  stats.nonfinite_pixels = nonfinite;
+  return out;
 }
 
 std::vector<PclHit> ClRenderer::primary_hits(const PackedScene& s, const LaunchOptions& opt) {

@@ -44,6 +44,11 @@ struct PacketTrace {
   double seconds = 0;
 };
 
+// What one band of render_band added to the render's counts.
+struct BandCounts {
+  std::uint64_t shadow_rays = 0, nonfinite_pixels = 0;
+};
+
 class ClRenderer {
  public:
   explicit ClRenderer(const DeviceSelection& selection = {},
@@ -59,6 +64,14 @@ class ClRenderer {
   // Builds (or fetches from the cache) the program for these features; returns the seconds it took.
   double prepare(const KernelFeatures& features);
   Image render(const PackedScene& scene, const LaunchOptions& options, RenderStats& stats);
+
+  // The same render dealt out band by band by its caller (mpi/distributed_render.h), with render()'s launches and
+  // bits: begin_bands uploads the scene and runs the gouraud vertex stage (returning its shadow rays); render_band
+  // writes the linear RGB of rows [row0, row0 + rows), rows <= options.band_rows, to rgb (3 floats a pixel, row-major)
+  // and appends its launches' seconds to stats; end_bands frees the scene's buffers.
+  std::uint64_t begin_bands(const PackedScene& scene, const LaunchOptions& options);
+  BandCounts render_band(std::size_t row0, std::size_t rows, float* rgb, RenderStats& stats);
+  void end_bands();
 
   // The primary-hit stage alone, for every pixel (the CPU peers of `bench` shade from the kernel's own hits); with
   // supersampling, the hits of the first sub-sample only.
