@@ -19,6 +19,8 @@ if(PHONGCL_SANITIZE)
 endif()
 # libFuzzer targets for the scene and mesh readers (fuzz/): clang++ only, in a build folder of their own.
 option(PHONGCL_FUZZ "Build the libFuzzer targets in fuzz/ (needs CMAKE_CXX_COMPILER=clang++)" OFF)
+# render and sweep over MPI ranks (host/mpi/, docs/CLUSTER.md) when an MPI library is found.
+option(PHONGCL_MPI "Use MPI when CMake finds it" ON)
 
 find_package(OpenCL REQUIRED)
 find_package(glm REQUIRED)
@@ -29,6 +31,11 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 # Embree 3 (Debian's libembree-dev) is optional: the CPU peers of `phongcl bench` (bench/embree_peer.h).
 find_package(embree 3 QUIET)
+# MPI is optional too (Debian's libopenmpi-dev and openmpi-bin). Only the C API is used: no C++ bindings.
+if(PHONGCL_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
 
 # Debian 12's OpenImageIO target lists /usr/include/opencv4, which does not exist: drop it (DESIGN.md).
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -77,6 +84,15 @@ else()
   message(STATUS "phongcl: Embree 3 not found: bench --peer is unavailable (install libembree-dev)")
 endif()
 
+if(MPI_CXX_FOUND)
+  target_link_libraries(phongcl_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(phongcl_core PUBLIC PHONGCL_HAVE_MPI=1)
+  message(STATUS "phongcl: MPI ${MPI_CXX_VERSION} found (${MPIEXEC_EXECUTABLE}): render and sweep over mpirun ranks")
+else()
+  message(STATUS "phongcl: MPI not found or PHONGCL_MPI=OFF: render and sweep run in one process "
+                 "(install libopenmpi-dev openmpi-bin)")
+endif()
+
 add_executable(phongcl host/main.cpp)
 target_link_libraries(phongcl PRIVATE phongcl_core)
 set_target_properties(phongcl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -85,12 +101,19 @@ if(PHONGCL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE PHONGCL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  # The mpirun tests exist only where MPI does.
+  if(NOT MPI_CXX_FOUND)
+    list(FILTER PHONGCL_TEST_SOURCES EXCLUDE REGEX "/tests/test_mpi\\.cpp$")
+  endif()
   add_executable(phongcl_tests ${PHONGCL_TEST_SOURCES})
   target_link_libraries(phongcl_tests PRIVATE phongcl_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(phongcl_tests PRIVATE
     PHONGCL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" PHONGCL_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
     PHONGCL_BINARY="$<TARGET_FILE:phongcl>")
   add_dependencies(phongcl_tests phongcl)
+  if(MPI_CXX_FOUND)
+    target_compile_definitions(phongcl_tests PRIVATE PHONGCL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   include(GoogleTest)
   gtest_discover_tests(phongcl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endif()
@@ -100,7 +123,7 @@ endif()
 # so that the ASan build compiles only what those tests use.
 if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
   set(_host_sources ${PHONGCL_CORE_SOURCES})
-  list(FILTER _host_sources EXCLUDE REGEX "/host/(cl|render|bench)/")
+  list(FILTER _host_sources EXCLUDE REGEX "/host/(cl|render|bench|mpi)/")
   list(FILTER _host_sources EXCLUDE REGEX "/(normals/normals_command|bvh/embree_builder)\\.cpp$")
   add_library(phongcl_host STATIC ${_host_sources} ${CMAKE_BINARY_DIR}/generated/version.cpp)
   target_include_directories(phongcl_host PUBLIC ${CMAKE_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR})
@@ -111,12 +134,12 @@ if(PHONGCL_SANITIZE AND PHONGCL_BUILD_TESTS)
                         nlohmann_json::nlohmann_json Threads::Threads)
   set(_host_tests ${PHONGCL_TEST_SOURCES})
   list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_device_[a-z_]+|test_geometry|device_support)\\.cpp$")
-  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli|test_conformance)\\.cpp$")
+  list(FILTER _host_tests EXCLUDE REGEX "/tests/(test_cli|test_conformance|test_mpi)\\.cpp$")
   add_executable(phongcl_host_tests ${_host_tests})
   target_link_libraries(phongcl_host_tests PRIVATE phongcl_host GTest::gtest GTest::gtest_main)
   # The test suite's own folders (PHONGCL_SHARED_DIR, PHONGCL_DATA_DIR), not the phongcl binary it does not run.
   get_target_property(_test_defs phongcl_tests COMPILE_DEFINITIONS)
-  list(FILTER _test_defs EXCLUDE REGEX "^PHONGCL_BINARY=")
+  list(FILTER _test_defs EXCLUDE REGEX "^PHONGCL_(BINARY|MPIEXEC)=")
   target_compile_definitions(phongcl_host_tests PRIVATE ${_test_defs})
 endif()
 

@@ -10,6 +10,12 @@ struct PhaseSeconds {
   double load = 0, normals = 0, lights = 0, bvh = 0, build_kernels = 0, render = 0, total = 0;
 };
 
+// One MPI rank's part of a distributed render (mpi/distributed_render.h).
+struct RankStats {
+  double busy_seconds = 0;  // from each band's enqueue to its finish, summed over the rank's bands
+  std::uint64_t bands = 0, primary_rays = 0, shadow_rays = 0;  // shadow rays of its bands
+};
+
 struct RenderStats {
   std::string device, platform, platform_version;
   std::vector<std::string> defines;  // the kernel specialisation, "PHONGCL_X=v"
@@ -18,6 +24,10 @@ struct RenderStats {
   std::uint64_t nonfinite_pixels = 0;
   PhaseSeconds seconds;
   std::vector<double> stage_seconds_primary, stage_seconds_shade;  // OpenCL profiling, per launch
+  // Under MPI: one entry per rank (index = rank), the max over the mean of their busy seconds, and rank 0's seconds
+  // receiving bands and placing them into the image. Empty and 0 in one process.
+  std::vector<RankStats> ranks;
+  double imbalance = 0, gather_seconds = 0;
 };
 
 }  // namespace phongcl

@@ -41,6 +41,17 @@ std::string stats_json(const StatsReport& r) {
   const double rays = static_cast<double>(s.primary_rays + s.shadow_rays);
   j["mrays_per_second"] = s.seconds.render > 0 ? rays / s.seconds.render * 1e-6 : 0.0;
   j["stage_seconds"] = {{"primary", s.stage_seconds_primary}, {"shade", s.stage_seconds_shade}};
+  if (!s.ranks.empty()) {
+    // A render over MPI ranks (mpi/distributed_render.h); stage_seconds then lists rank 0's own launches.
+    for (std::size_t i = 0; i < s.ranks.size(); ++i)
+      j["ranks"].push_back({{"rank", i},
+                            {"busy_seconds", s.ranks[i].busy_seconds},
+                            {"bands", s.ranks[i].bands},
+                            {"primary_rays", s.ranks[i].primary_rays},
+                            {"shadow_rays", s.ranks[i].shadow_rays}});
+    j["imbalance"] = s.imbalance;
+    j["seconds"]["gather"] = s.gather_seconds;
+  }
   if (r.reference_error) j["reference"] = error_json(*r.reference_error);
   if (r.oracle_error) {
     j["oracle"] = error_json(*r.oracle_error);
