@@ -19,44 +19,59 @@ Image render_with(ClRenderer& r, const std::filesystem::path& file, SceneOverrid
 }
 }  // namespace
 
+SceneOverrides sweep_reference_overrides(const SweepOptions& o) {
+  SceneOverrides ov = o.size;
+  ov.samples = o.reference_samples;
+  ov.has_sampling = true;
+  ov.sampling = Sampling::stratified;
+  return ov;
+}
+
+std::vector<std::pair<Sampling, std::uint32_t>> sweep_rows(const SweepOptions& o) {
+  std::vector<std::pair<Sampling, std::uint32_t>> rows;
+  for (Sampling pattern : o.patterns)
+    for (std::uint32_t n : o.samples) rows.emplace_back(pattern, n);
+  return rows;
+}
+
+SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
+                       Sampling pattern, std::uint32_t n, const Image& reference) {
+  SceneOverrides ov = o.size;
+  ov.samples = n;
+  ov.has_sampling = true;
+  ov.sampling = pattern;
+  PreparedScene p = prepare_scene(file, ov);
+  SweepPoint pt;
+  pt.sampling = to_string(pattern);
+  pt.samples_requested = n;
+  pt.point_lights = p.lights.samples.size();
+  std::vector<double> secs;
+  Image img;
+  for (int rep = 0; rep < std::max(1, o.repeat); ++rep) {
+    RenderStats st;
+    img = renderer.render(p.packed, LaunchOptions{}, st);
+    secs.push_back(st.seconds.render);
+    pt.shadow_rays = st.shadow_rays;
+  }
+  std::sort(secs.begin(), secs.end());
+  pt.median_seconds = secs[secs.size() / 2];
+  pt.error = compare_images(img, reference);
+  return pt;
+}
+
 std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o) {
   Image reference;
   if (o.reference_image) {
     reference = read_image(*o.reference_image);
   } else {
-    SceneOverrides ov = o.size;
-    ov.samples = o.reference_samples;
-    ov.has_sampling = true;
-    ov.sampling = Sampling::stratified;
     RenderStats st;
-    reference = render_with(renderer, file, ov, st);
+    reference = render_with(renderer, file, sweep_reference_overrides(o), st);
   }
   std::vector<SweepPoint> points;
-  for (Sampling pattern : o.patterns)
-    for (std::uint32_t n : o.samples) {
-      throw_if_interrupted();
-      SceneOverrides ov = o.size;
-      ov.samples = n;
-      ov.has_sampling = true;
-      ov.sampling = pattern;
-      PreparedScene p = prepare_scene(file, ov);
-      SweepPoint pt;
-      pt.sampling = to_string(pattern);
-      pt.samples_requested = n;
-      pt.point_lights = p.lights.samples.size();
-      std::vector<double> secs;
-      Image img;
-      for (int rep = 0; rep < std::max(1, o.repeat); ++rep) {
-        RenderStats st;
-        img = renderer.render(p.packed, LaunchOptions{}, st);
-        secs.push_back(st.seconds.render);
-        pt.shadow_rays = st.shadow_rays;
-      }
-      std::sort(secs.begin(), secs.end());
-      pt.median_seconds = secs[secs.size() / 2];
-      pt.error = compare_images(img, reference);
-      points.push_back(pt);
-    }
+  for (const auto& [pattern, n] : sweep_rows(o)) {
+    throw_if_interrupted();
+    points.push_back(sweep_point(renderer, file, o, pattern, n, reference));
+  }
   return points;
 }
 

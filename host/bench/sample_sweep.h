@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cl/cl_renderer.h"
@@ -33,6 +34,12 @@ struct SweepOptions {
 
 std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& scene_file,
                                   const SweepOptions& options);
+// The parts of run_sweep, for a sweep dealt over MPI ranks (mpi/distributed_sweep.h): the overrides of the rendered
+// reference (when no reference image is given), the (pattern, count) of each row in table order, and one row.
+SceneOverrides sweep_reference_overrides(const SweepOptions& options);
+std::vector<std::pair<Sampling, std::uint32_t>> sweep_rows(const SweepOptions& options);
+SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& scene_file, const SweepOptions& options,
+                       Sampling pattern, std::uint32_t samples, const Image& reference);
 std::string sweep_table(const std::vector<SweepPoint>& points);
 std::string sweep_csv(const std::vector<SweepPoint>& points);
 std::string sweep_json(const std::vector<SweepPoint>& points, const std::string& scene);
