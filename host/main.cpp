@@ -19,6 +19,10 @@
 #include "core/version.h"
 #include "image/image_compare.h"
 #include "image/image_io.h"
+#include "mpi/distributed_render.h"
+#include "mpi/distributed_sweep.h"
+#include "mpi/mpi_session.h"
+#include "mpi/rank_options.h"
 #include "normals/normals_command.h"
 #include "reference/reference_renderer.h"
 #include "render/prepared_scene.h"
@@ -93,7 +97,8 @@ int run_render(const RenderArgs& a, const std::string& command) {
   report.height = prepared.scene.camera.height;
 
   st.seconds.build_kernels = renderer.prepare(prepared.packed.features);
-  Image image = renderer.render(prepared.packed, launch, st);
+  Image image = render_over_ranks(renderer, prepared.packed, launch, st);
+  if (!writes_output()) return exit_ok;  // an MPI rank other than 0: its bands went to rank 0
 
   if (reference) {
     report.reference_error = compare_images(image, *reference);
@@ -203,7 +208,8 @@ int run_sweep_command(const SweepArgs& a) {
   o.size.width = a.width;
   o.size.height = a.height;
   ClRenderer renderer(DeviceSelection{a.platform, a.device});
-  const auto pts = run_sweep(renderer, a.scene, o);
+  const auto pts = run_sweep_over_ranks(renderer, a.scene, o);
+  if (!writes_output()) return exit_ok;
   std::printf("%s: error against %s\n", a.scene.c_str(),
               a.reference.empty() ? ("stratified, " + std::to_string(a.reference_samples) + " samples per light").c_str()
                                   : a.reference.c_str());
@@ -271,6 +277,7 @@ int run(int argc, char** argv) {
   render->add_option("--local-size", ra.local_size, "work-group size WxH (default 8x8)");
   render->add_option("--kernel-dir", ra.kernel_dir, "read kernels from this folder instead of the embedded copies");
   render->add_flag("-q,--quiet", ra.quiet, "print nothing on success");
+  add_rank_options(*render);
 
   CLI::App* devices = app.add_subcommand("devices", "list OpenCL platforms and devices");
 
@@ -310,6 +317,7 @@ int run(int argc, char** argv) {
   sweep->add_option("--csv", sa.csv, "write the table as CSV");
   sweep->add_option("--platform", sa.platform, "OpenCL platform: index or name substring");
   sweep->add_option("--device", sa.device, "OpenCL device: index or name substring");
+  add_rank_options(*sweep);
 
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string word = argv[1];
@@ -352,14 +360,13 @@ int run(int argc, char** argv) {
 }  // namespace phongcl
 
 int main(int argc, char** argv) {
+  phongcl::MpiSession mpi(argc, argv);
   phongcl::install_interrupt_handler();
   try {
     return phongcl::run(argc, argv);
   } catch (const phongcl::Error& e) {
-    std::fprintf(stderr, "phongcl: %s\n", e.what());
-    return e.exit_code();
+    return phongcl::report_failure(e, e.exit_code());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "phongcl: internal error: %s\n", e.what());
-    return phongcl::exit_internal;
+    return phongcl::report_failure(e, phongcl::exit_internal, "internal error: ");
   }
 }
