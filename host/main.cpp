@@ -120,7 +120,9 @@ int run_render(const RenderArgs& a, const std::string& command) {
                   report.oracle_error->max_abs, report.oracle_error->max_x, report.oracle_error->max_y);
   }
   throw_if_interrupted();
+  const auto tw = Clock::now();
   write_image(image, a.output);
+  st.seconds.write = std::chrono::duration<double>(Clock::now() - tw).count();
   st.seconds.total = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!a.stats.empty()) write_text_file_atomic(a.stats, stats_json(report));
   if (!a.quiet) {

@@ -317,7 +317,7 @@ BandCounts ClRenderer::render_band(std::size_t row0, std::size_t rows, float* rg
     const cl::Program& prog = *impl_->current;
     const std::size_t W = s.camera.width, n = W * rows;
     BandCounts counts;
-    // Supersampling (SCENE_FORMAT.md "Camera"): each band runs the primary and shade stages once per sub-sample,
+    // Supersampling (docs/FORMAT.md "Camera"): each band runs the primary and shade stages once per sub-sample,
     // sub = j k + i in order, the shade kernel adding each to the band's colour sum on the device; the host divides
     // the sum by k^2 once. Memory stays one band's, whatever k; the order of the sum is fixed, so the bits do not
     // depend on the run, the band or the local size. The gouraud vertex results of begin_bands serve every band and

@@ -7,7 +7,7 @@
 namespace phongcl {
 
 struct PhaseSeconds {
-  double load = 0, normals = 0, lights = 0, bvh = 0, build_kernels = 0, render = 0, total = 0;
+  double load = 0, normals = 0, lights = 0, bvh = 0, build_kernels = 0, render = 0, write = 0, total = 0;
 };
 
 // One MPI rank's part of a distributed render (mpi/distributed_render.h).

@@ -37,6 +37,7 @@ std::string stats_json(const StatsReport& r) {
   j["seconds"] = {{"load", s.seconds.load},     {"normals", s.seconds.normals},
                   {"lights", s.seconds.lights}, {"bvh", s.seconds.bvh},
                   {"build_kernels", s.seconds.build_kernels}, {"render", s.seconds.render},
+                  {"write", s.seconds.write},
                   {"total", s.seconds.total}};
   const double rays = static_cast<double>(s.primary_rays + s.shadow_rays);
   j["mrays_per_second"] = s.seconds.render > 0 ? rays / s.seconds.render * 1e-6 : 0.0;
