@@ -2,7 +2,6 @@
 // bits, ray counts and sweep rows as one process; a bad scene gives exit 3 and one message; a killed rank or SIGINT
 // leaves no output file; --stats has one entry per rank. Built only where CMake found MPI.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,11 +10,10 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "image/image_io.h"
 
@@ -45,7 +43,9 @@ std::string mpirun(int ranks) {
   return std::string(PHONGCL_MPIEXEC) + " --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
 }
 
-std::string binary() { return PHONGCL_BINARY; }
+std::string binary() {
+  return PHONGCL_BINARY;
+}
 
 std::vector<fs::path> example_scenes() {
   std::vector<fs::path> files;
@@ -86,8 +86,8 @@ TEST_P(MpiScene, SameBitsAsOneProcess) {
   const fs::path scene = GetParam();
   const std::string size = " --width 64 --height 40";
   const std::string one = (dir_ / "one.exr").string();
-  ProcessRun r = run(binary() + " render " + scene.string() + " -o " + one + size + " -q --stats " +
-              (dir_ / "one.json").string());
+  ProcessRun r =
+      run(binary() + " render " + scene.string() + " -o " + one + size + " -q --stats " + (dir_ / "one.json").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const Image ref = read_image(one);
   const nlohmann::json ref_stats = read_json(dir_ / "one.json");
@@ -132,7 +132,8 @@ TEST_F(Mpi, BadSceneIsExitThreeWithOneMessage) {
     "up": [0, 1, 0], "fov_y": 40, "width": 16, "height": 12, "colour": 1}, "materials": {}, "objects": [],
     "lights": []})";
   for (int ranks : {2, 3}) {
-    const ProcessRun r = run(mpirun(ranks) + binary() + " render " + bad.string() + " -o " + (dir_ / "out.png").string());
+    const ProcessRun r =
+        run(mpirun(ranks) + binary() + " render " + bad.string() + " -o " + (dir_ / "out.png").string());
     EXPECT_EQ(r.code, 3) << r.output;
     std::istringstream lines(r.output);
     std::string line;
@@ -149,8 +150,9 @@ TEST_F(Mpi, BadSceneIsExitThreeWithOneMessage) {
 }
 
 TEST_F(Mpi, UsageErrorIsOneMessage) {
-  const ProcessRun r = run(mpirun(2) + binary() + " render " + (fs::path(PHONGCL_DATA_DIR) / "scenes/default.json").string() +
-                    " -o " + (dir_ / "out.png").string() + " --width 0");
+  const ProcessRun r =
+      run(mpirun(2) + binary() + " render " + (fs::path(PHONGCL_DATA_DIR) / "scenes/default.json").string() + " -o " +
+          (dir_ / "out.png").string() + " --width 0");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n') >= 1, true);
   std::size_t messages = 0;

@@ -1,11 +1,12 @@
 // Bands of a render dealt over the MPI ranks (mpi/distributed_render.h).
 #include "mpi/distributed_render.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <unistd.h>
 
 #include "mpi/mpi_session.h"
 #include "mpi/task_dealer.h"
@@ -15,7 +16,9 @@ namespace phongcl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // What a band's result carries before its pixels.
 struct BandHeader {

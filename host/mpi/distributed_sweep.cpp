@@ -16,8 +16,7 @@
 
 namespace phongcl {
 
-std::vector<SweepPoint> run_sweep_over_ranks(ClRenderer& r, const std::filesystem::path& file,
-                                             const SweepOptions& o) {
+std::vector<SweepPoint> run_sweep_over_ranks(ClRenderer& r, const std::filesystem::path& file, const SweepOptions& o) {
 #if PHONGCL_HAVE_MPI
   if (!mpi_distributed()) return run_sweep(r, file, o);
   // Set-up on every rank: a reference image that cannot be read, or a scene that cannot be loaded, fails every rank

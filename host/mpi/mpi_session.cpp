@@ -73,11 +73,19 @@ MpiSession::~MpiSession() {
 #endif
 }
 
-int mpi_rank() { return g_rank; }
-int mpi_size() { return g_size; }
-bool mpi_distributed() { return g_size > 1; }
+int mpi_rank() {
+  return g_rank;
+}
+int mpi_size() {
+  return g_size;
+}
+bool mpi_distributed() {
+  return g_size > 1;
+}
 
-void mark_setup_pending() { g_pending = mpi_distributed(); }
+void mark_setup_pending() {
+  g_pending = mpi_distributed();
+}
 
 void settle_setup() {
 #if PHONGCL_HAVE_MPI

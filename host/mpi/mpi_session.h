@@ -26,7 +26,9 @@ int mpi_size();
 // More than one rank: render and sweep deal their work out.
 bool mpi_distributed();
 // Rank 0 writes images, tables and statistics; the other ranks only render.
-inline bool writes_output() { return mpi_rank() == 0; }
+inline bool writes_output() {
+  return mpi_rank() == 0;
+}
 
 // A distributed command's set-up (argument checks, scene, device, kernels) fails on its own on each rank. From
 // mark_setup_pending (when a distributed subcommand's arguments are parsed) to settle_setup, a failing rank does not

@@ -31,7 +31,9 @@ enum Tag : int { tag_ready = 1, tag_result, tag_fail, tag_task, tag_stop };
 
 // Blocking MPI calls spin a core while they wait; with several ranks on one machine that would take the cores from
 // the renders, so waiting polls with short sleeps (a band takes far longer than the latency this adds).
-void nap() { std::this_thread::sleep_for(std::chrono::microseconds(200)); }
+void nap() {
+  std::this_thread::sleep_for(std::chrono::microseconds(200));
+}
 
 MPI_Status wait_for_message(int source) {
   for (;;) {
@@ -121,51 +123,64 @@ void deal_as_rank_zero(const DealtTasks& t) {
       --workers;
     }
   };
-  for (;;) {
-    std::deque<std::pair<std::size_t, std::vector<char>>> results;
-    bool done = false;
-    std::exception_ptr error;
+  auto deal = [&] {
+    for (;;) {
+      std::deque<std::pair<std::size_t, std::vector<char>>> results;
+      bool done = false;
+      std::exception_ptr error;
+      {
+        std::lock_guard lock(m);
+        results.swap(local_results);
+        done = local_done;
+        error = local_error;
+      }
+      for (auto& [task, r] : results) t.on_result(task, 0, r.data(), r.size());
+      if (error && !failure) {
+        int code = exit_internal;
+        try {
+          std::rethrow_exception(error);
+        } catch (const Error& e) {
+          code = e.exit_code();
+        } catch (...) {
+        }
+        fail(error, code);
+      }
+      if (interrupted()) fail(std::make_exception_ptr(Interrupted()), Interrupted().exit_code());
+      if (done && workers == 0) break;
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) {
+        nap();
+        continue;
+      }
+      const std::vector<char> msg = receive(st);
+      if (st.MPI_TAG == tag_fail) {
+        int code = exit_internal;
+        std::memcpy(&code, msg.data(), sizeof(int));
+        fail(std::make_exception_ptr(RankError(st.MPI_SOURCE, code, std::string(msg.begin() + sizeof(int), msg.end()))),
+             code);
+        answer(st.MPI_SOURCE);
+        continue;
+      }
+      if (st.MPI_TAG == tag_result) {
+        std::uint64_t task = 0;
+        std::memcpy(&task, msg.data(), sizeof task);
+        t.on_result(task, st.MPI_SOURCE, msg.data() + sizeof task, msg.size() - sizeof task);
+      }
+      answer(st.MPI_SOURCE);
+    }
+  };
+  try {
+    deal();
+  } catch (...) {
+    // A broken invariant here (MPI errors abort): stop the render thread before the error leaves.
     {
       std::lock_guard lock(m);
-      results.swap(local_results);
-      done = local_done;
-      error = local_error;
+      stop = true;
     }
-    for (auto& [task, r] : results) t.on_result(task, 0, r.data(), r.size());
-    if (error && !failure) {
-      int code = exit_internal;
-      try {
-        std::rethrow_exception(error);
-      } catch (const Error& e) {
-        code = e.exit_code();
-      } catch (...) {
-      }
-      fail(error, code);
-    }
-    if (interrupted()) fail(std::make_exception_ptr(Interrupted()), Interrupted().exit_code());
-    if (done && workers == 0) break;
-    int flag = 0;
-    MPI_Status st;
-    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    if (!flag) {
-      nap();
-      continue;
-    }
-    const std::vector<char> msg = receive(st);
-    if (st.MPI_TAG == tag_fail) {
-      int code = exit_internal;
-      std::memcpy(&code, msg.data(), sizeof(int));
-      fail(std::make_exception_ptr(RankError(st.MPI_SOURCE, code, std::string(msg.begin() + sizeof(int), msg.end()))),
-           code);
-      answer(st.MPI_SOURCE);
-      continue;
-    }
-    if (st.MPI_TAG == tag_result) {
-      std::uint64_t task = 0;
-      std::memcpy(&task, msg.data(), sizeof task);
-      t.on_result(task, st.MPI_SOURCE, msg.data() + sizeof task, msg.size() - sizeof task);
-    }
-    answer(st.MPI_SOURCE);
+    local.join();
+    throw;
   }
   local.join();
   if (failure) std::rethrow_exception(failure);
