@@ -19,6 +19,8 @@ if(PHONGCL_SANITIZE)
 endif()
 # libFuzzer targets for the scene and mesh readers (fuzz/): clang++ only, in a build folder of their own.
 option(PHONGCL_FUZZ "Build the libFuzzer targets in fuzz/ (needs CMAKE_CXX_COMPILER=clang++)" OFF)
+# render and sweep over MPI ranks (host/mpi/, docs/CLUSTER.md) when an MPI library is found.
+option(PHONGCL_MPI "Use MPI when CMake finds it" ON)
 
 find_package(OpenCL REQUIRED)
 find_package(glm REQUIRED)
@@ -29,6 +31,11 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 # Embree 3 (Debian's libembree-dev) is optional: the CPU peers of `phongcl bench` (bench/embree_peer.h).
 find_package(embree 3 QUIET)
+# MPI is optional too (Debian's libopenmpi-dev and openmpi-bin). Only the C API is used: no C++ bindings.
+if(PHONGCL_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
 
 # Debian 12's OpenImageIO target lists /usr/include/opencv4, which does not exist, and the generate step
 # fails: drop it.
@@ -105,6 +112,15 @@ else()
   message(STATUS "phongcl: Embree 3 not found: bench --peer is unavailable (install libembree-dev)")
 endif()
 
+if(MPI_CXX_FOUND)
+  target_link_libraries(phongcl_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(phongcl_core PUBLIC PHONGCL_HAVE_MPI=1)
+  message(STATUS "phongcl: MPI ${MPI_CXX_VERSION} found (${MPIEXEC_EXECUTABLE}): render and sweep over mpirun ranks")
+else()
+  message(STATUS "phongcl: MPI not found or PHONGCL_MPI=OFF: render and sweep run in one process "
+                 "(install libopenmpi-dev openmpi-bin)")
+endif()
+
 add_executable(phongcl host/main.cpp)
 target_link_libraries(phongcl PRIVATE phongcl_tools phongcl_core)
 set_target_properties(phongcl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -157,6 +173,16 @@ if(PHONGCL_BUILD_TESTS)
   endforeach()
   target_compile_definitions(phongcl_cli_tests PRIVATE PHONGCL_BINARY="$<TARGET_FILE:phongcl>")
   add_dependencies(phongcl_cli_tests phongcl)
+  # tests/mpi/: the phongcl binary under mpirun, only where MPI is (label mpi).
+  if(MPI_CXX_FOUND)
+    file(GLOB_RECURSE _sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/mpi/*.cpp)
+    add_executable(phongcl_mpi_tests ${_sources})
+    target_link_libraries(phongcl_mpi_tests PRIVATE phongcl_tools GTest::gtest GTest::gtest_main)
+    target_compile_definitions(phongcl_mpi_tests PRIVATE ${PHONGCL_TEST_DEFINITIONS}
+                               PHONGCL_BINARY="$<TARGET_FILE:phongcl>" PHONGCL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    add_dependencies(phongcl_mpi_tests phongcl)
+    gtest_discover_tests(phongcl_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS mpi)
+  endif()
 
   # The layering check on host/ itself, and on small trees that each break one rule (tests/unit/layering/), so
   # that the check is known to catch what it is for.
