@@ -639,6 +639,10 @@ Scene parse_scene(const std::string& json_text, const fs::path& base_dir, const 
 }
 
 Scene read_scene(const fs::path& file) {
+  // A folder opens as a stream on Linux and then reads as "invalid JSON at byte 1": say what it is instead.
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw InputError(file.string() + ": is a directory, not a scene file");
+  if (!fs::exists(file, ec)) throw InputError(file.string() + ": cannot open the scene file: no such file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open the scene file");
   std::ostringstream text;
