@@ -38,9 +38,16 @@ EmitterMesh make_emitter_mesh(const TriMesh& mesh, const glm::dmat4& matrix, con
   return out;
 }
 
-EmitterMesh load_emitter_mesh(const Light& light) {
-  const TriMesh mesh = load_mesh(light.file);
-  return make_emitter_mesh(mesh, light.transform.matrix(), light.json_path + " (" + light.file.string() + ")");
+EmitterMesh load_emitter_mesh(const Light& light, const std::filesystem::path& scene_file) {
+  // Errors name the scene file and the light's JSON path before the mesh's own message (file and line or byte).
+  const std::string where = (scene_file.empty() ? "" : scene_file.string() + ": ") + light.json_path + "/file";
+  TriMesh mesh;
+  try {
+    mesh = load_mesh(light.file);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+  return make_emitter_mesh(mesh, light.transform.matrix(), where + " (" + light.file.string() + ")");
 }
 
 }  // namespace phongcl

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,9 @@ struct EmitterMesh {
 // is negated, as for objects, so that a mirrored emitter still emits to the side its normals face.
 // InputError (naming `where`) when no face with positive area is left.
 EmitterMesh make_emitter_mesh(const TriMesh& mesh, const glm::dmat4& matrix, const std::string& where);
-// load_mesh(light.file), then make_emitter_mesh with light.transform.matrix().
-EmitterMesh load_emitter_mesh(const Light& light);
+// load_mesh(light.file), then make_emitter_mesh with light.transform.matrix(); errors name scene_file (when given)
+// and the light's JSON path ("scene.json: /lights/2/file: mesh.off: line 7: ...").
+EmitterMesh load_emitter_mesh(const Light& light, const std::filesystem::path& scene_file = {});
 
 // n_t = floor(N A_t / A); the N - sum n_t left over go one each to the largest fractional parts, ties to the
 // lower index. Always sums to N.

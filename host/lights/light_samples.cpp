@@ -43,7 +43,8 @@ void add_emitter_sample(ExpandedLights& out, std::uint32_t light, const Light& l
   out.samples.push_back(s);
 }
 
-std::uint32_t expand_area(ExpandedLights& out, std::uint32_t index, const Light& l, SplitMix64& rng) {
+std::uint32_t expand_area(ExpandedLights& out, std::uint32_t index, const Light& l, SplitMix64& rng,
+                          const std::filesystem::path& scene_file) {
   switch (l.shape) {
     case LightShape::rect: {
       const glm::dvec3 c = glm::cross(l.u, l.v);
@@ -79,7 +80,7 @@ std::uint32_t expand_area(ExpandedLights& out, std::uint32_t index, const Light&
       return static_cast<std::uint32_t>(s.size());
     }
     case LightShape::mesh: {
-      const EmitterMesh mesh = load_emitter_mesh(l);
+      const EmitterMesh mesh = load_emitter_mesh(l, scene_file);
       const std::vector<std::uint32_t> shares = emitter_shares(mesh.areas, mesh.total_area, l.samples);
       const std::size_t first = out.samples.size();
       if (l.sampling == Sampling::grid || l.sampling == Sampling::stratified) {
@@ -235,7 +236,7 @@ ExpandedLights expand_lights(const Scene& scene) {
       }
       case LightType::area: {
         SplitMix64 rng = light_generator(l.seed, index);
-        used = expand_area(out, index, l, rng);
+        used = expand_area(out, index, l, rng, scene.file);
         break;
       }
       case LightType::volume: {

@@ -71,6 +71,13 @@ class ObjReader {
       else if (!ignored_statement(k))
         fail_line(src_, lines.number(),
                   "unknown OBJ statement " + mesh_text::quoted(k) + " (trailing garbage or not OBJ)");
+      else if ((k == "mtllib" || k == "usemtl") && !material_warned_) {
+        // Materials come from the scene's object, never from MTL files: say so once, rather than drop it silently.
+        material_warned_ = true;
+        mesh_.warnings.push_back(src_.name.string() + ": line " + std::to_string(lines.number()) + ": '" +
+                                 std::string(k) + "' ignored: phongcl reads no MTL materials, the object's " +
+                                 "\"material\" in the scene decides");
+      }
     }
     if (!mesh_.colors.empty() && mesh_.colors.size() != mesh_.positions.size())
       fail_line(src_, first_uncoloured_line_,
@@ -207,6 +214,7 @@ class ObjReader {
   const Source& src_;
   TriMesh mesh_;
   std::vector<glm::dvec3> normals_;
+  bool material_warned_ = false;
   std::size_t n_texcoords_ = 0;
   std::size_t first_coloured_line_ = 0, first_uncoloured_line_ = 0;
   bool has_faces_ = false;

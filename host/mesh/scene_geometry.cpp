@@ -43,11 +43,14 @@ SceneGeometry build_scene_geometry(const Scene& scene) {
     CornerNormals cn;
     const auto load_start = std::chrono::steady_clock::now();
     if (obj.kind == ShapeKind::mesh) {
+      // Errors name the scene file and the object's JSON path before the mesh's own message (file, line or byte).
+      const std::string where = (scene.file.empty() ? "" : scene.file.string() + ": ") + obj.json_path + "/mesh";
       try {
         mesh = load_mesh(obj.mesh);
       } catch (const InputError& e) {
-        throw InputError(std::string(e.what()) + " (" + obj.json_path + "/mesh)");
+        throw InputError(where + ": " + e.what());
       }
+      for (const std::string& w : mesh.warnings) g.warnings.push_back(where + ": " + w);
       if (obj.normals == NormalWeighting::file) {
         if (mesh.normals.empty())
           throw InputError(scene.file.string() + ": " + obj.json_path + "/normals: \"file\" but the mesh " +

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -31,6 +32,8 @@ struct SceneGeometry {
   // Statistics for --stats and the normals tool.
   std::size_t crease_edges = 0, vertices_split = 0;
   double seconds_load = 0.0, seconds_normals = 0.0;  // mesh reading / shape making; normals and assembly
+  // The mesh readers' warnings (what they accepted but ignored), each naming the scene file and JSON path.
+  std::vector<std::string> warnings;
 };
 
 SceneGeometry build_scene_geometry(const Scene& scene);
