@@ -51,26 +51,32 @@ Storage storage_for(const std::string& format_name) {
 
 float srgb_encode(float linear) { return static_cast<float>(srgb_encode_d(linear)); }
 
-void write_image(const Image& image, const std::filesystem::path& file) {
+void check_image_format(const std::filesystem::path& file) {
+  const std::string ext = file.extension().string();
+  if (ext.empty() || ext == ".")
+    throw InputError("cannot write image '" + file.string() + "': no file extension to choose the format by");
+  // create() only looks the extension up in OIIO's writer table: no file is touched.
+  auto out = OIIO::ImageOutput::create(file.string());
+  if (!out)
+    throw InputError("cannot write image '" + file.string() + "': no image format for the extension '" + ext +
+                     "' (e.g. .png, .jpg, .exr, .tif, .hdr)");
+}
+
+void write_image_as(const Image& image, const std::filesystem::path& tmp, const std::filesystem::path& file) {
   PHONGCL_CHECK(image.width > 0 && image.height > 0, "write_image: empty image");
   PHONGCL_CHECK(image.rgb.size() == std::size_t(image.width) * std::size_t(image.height) * 3,
                 "write_image: pixel array does not match the size");
   // SCENE_FORMAT.md "Output": no pixel is ever NaN or infinite; one reaching the writer is a bug upstream.
   PHONGCL_CHECK(std::all_of(image.rgb.begin(), image.rgb.end(), [](float v) { return std::isfinite(v); }),
                 "write_image: non-finite pixel value");
-
-  const std::filesystem::path ext = file.extension();
-  // The real extension stays last so OIIO picks the same writer for the temporary as for the final name.
-  const std::filesystem::path tmp =
-      file.parent_path() / (file.stem().string() + ".tmp-" + std::to_string(::getpid()) + ext.string());
   auto fail = [&](const std::string& why) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);  // best effort: the temporary may not exist
     throw InputError("cannot write image '" + file.string() + "': " + why);
   };
-  if (ext.empty()) fail("no file extension to choose the format by");
-
-  auto out = OIIO::ImageOutput::create(tmp.string());
+  check_image_format(file);
+  // The writer is chosen by the user's name; `tmp` keeps the same extension last, so OIIO agrees on it.
+  auto out = OIIO::ImageOutput::create(file.string());
   if (!out) fail(oiio_message(""));
   const Storage storage = storage_for(out->format_name());
 
@@ -95,22 +101,37 @@ void write_image(const Image& image, const std::filesystem::path& file) {
 
   OIIO::ImageSpec spec(image.width, image.height, 3, type);
   spec.attribute("oiio:ColorSpace", storage == Storage::srgb8 ? "sRGB" : "Linear");
+  // OIIO's messages name the file it opened (the temporary): replace that name with the user's.
+  const auto own_name = [&](std::string m) {
+    for (std::size_t at; (at = m.find(tmp.string())) != std::string::npos;) m.replace(at, tmp.string().size(), file.string());
+    return m;
+  };
   if (!out->open(tmp.string(), spec)) {
-    const std::string m = oiio_message(out->geterror());
+    const std::string m = own_name(oiio_message(out->geterror()));
     out.reset();
     fail(m);
   }
   const bool written = out->write_image(type, data);
   const bool closed = out->close();
   if (!written || !closed) {
-    const std::string m = oiio_message(out->geterror());
+    const std::string m = own_name(oiio_message(out->geterror()));
     out.reset();
     fail(m);
   }
-  out.reset();
+}
+
+void write_image(const Image& image, const std::filesystem::path& file) {
+  check_image_format(file);
+  // The real extension stays last so OIIO picks the same writer for the temporary as for the final name.
+  const std::filesystem::path tmp = file.parent_path() / (file.stem().string() + ".tmp-" +
+                                                          std::to_string(::getpid()) + file.extension().string());
+  write_image_as(image, tmp, file);
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) fail("rename from '" + tmp.string() + "' failed: " + ec.message());
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError("cannot write image '" + file.string() + "': " + ec.message());
+  }
 }
 
 Image read_image(const std::filesystem::path& file) {
