@@ -3,6 +3,7 @@
 
 #include <CL/opencl.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,8 +15,10 @@
 
 #include "cl/cl_error.h"
 #include "cl/kernel_source.h"
+#include "cl/program_cache.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "render/progress_line.h"
 
 namespace phongcl {
 namespace {
@@ -101,6 +104,17 @@ struct ClRenderer::Impl {
     auto it = programs.find(options);
     if (it != programs.end()) return it->second;
     const std::string source = assemble_kernel_source("phongcl.cl", kernel_dir);
+    // A binary from phongcl's own cache first (cl/program_cache.h); any failure with it falls back to the source.
+    const std::string key = program_cache_key(source, options, device.getInfo<CL_DEVICE_NAME>(),
+                                              device.getInfo<CL_DRIVER_VERSION>());
+    if (const auto binary = load_program_binary(key)) {
+      try {
+        cl::Program cached(context, {device}, cl::Program::Binaries{*binary});
+        if (cached.build({device}, options.c_str()) == CL_SUCCESS)
+          return programs.emplace(options, std::move(cached)).first->second;
+      } catch (const cl::Error&) {
+      }
+    }
     cl::Program program(context, source);
     cl_int err = CL_SUCCESS;
     try {
@@ -116,6 +130,11 @@ struct ClRenderer::Impl {
       }
       throw KernelBuildError("kernel build failed with " + std::string(cl_error_name(err)) + "\noptions: " +
                              options + "\nbuild log:\n" + log);
+    }
+    try {
+      const auto binaries = program.getInfo<CL_PROGRAM_BINARIES>();
+      if (binaries.size() == 1) store_program_binary(key, binaries[0]);
+    } catch (const cl::Error&) {
     }
     return programs.emplace(options, std::move(program)).first->second;
   }
@@ -157,6 +176,7 @@ ClRenderer::~ClRenderer() = default;
 std::string ClRenderer::device_name() const { return impl_->device.getInfo<CL_DEVICE_NAME>(); }
 std::string ClRenderer::platform_name() const { return impl_->platform.getInfo<CL_PLATFORM_NAME>(); }
 std::string ClRenderer::platform_version() const { return impl_->platform.getInfo<CL_PLATFORM_VERSION>(); }
+std::size_t ClRenderer::max_work_group_size() const { return impl_->device.getInfo<CL_DEVICE_MAX_WORK_GROUP_SIZE>(); }
 
 double ClRenderer::prepare(const KernelFeatures& features) {
   auto t0 = Clock::now();
@@ -229,20 +249,31 @@ struct BandBuffers {
   }
 };
 
+template <class T>
+std::size_t buffer_bytes(const std::vector<T>& v) {
+  return sizeof(T) * std::max<std::size_t>(1, v.size());  // make_buffer's one-element placeholder
+}
+
 // Stage: gouraud vertex lighting, once per render (nothing without gouraud objects). Returns its shadow rays.
+// warm_up: a launch with no vertex to light (PoCL compiles the kernel for its local size at the first launch).
 std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const cl::Program& prog,
-                            const PackedScene& s, DeviceScene& d) {
-  const std::size_t ng = s.gouraud_vertices.size();
-  if (ng == 0) return 0;
+                            const PackedScene& s, DeviceScene& d, bool warm_up = false) {
+  const std::size_t ng = warm_up ? 0 : s.gouraud_vertices.size();
+  if (s.gouraud_vertices.empty()) return 0;
   cl::Buffer list = make_buffer(ctx, s.gouraud_vertices);
   cl::Buffer object = make_buffer(ctx, s.gouraud_vertex_object);
-  cl::Buffer rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * ng);
+  cl::Buffer rays(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * std::max<std::size_t>(ng, 1));
   const cl_float4 eye4 = {{s.camera.eye[0], s.camera.eye[1], s.camera.eye[2], 0.0f}};
   cl::Kernel k = bind(prog, "gouraud_vertices", eye4, list, static_cast<cl_uint>(ng), d.positions, d.normals,
                       d.colors, object, d.objects, d.anisotropy, d.nodes, d.packet_nodes, d.tri_verts, d.lights, d.light_count,
                       d.light_soa, d.light_chunks, d.gouraud_light, rays);
   const std::size_t local = 64;
-  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(ng, local)), cl::NDRange(local));
+  q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(std::max<std::size_t>(ng, 1), local)),
+                         cl::NDRange(local));
+  if (warm_up) {
+    q.finish();
+    return 0;
+  }
   std::vector<cl_uint> r(ng);
   q.enqueueReadBuffer(rays, CL_TRUE, 0, sizeof(cl_uint) * ng, r.data());
   std::uint64_t total = 0;
@@ -250,12 +281,16 @@ std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const c
   return total;
 }
 
-// One launch over a band of rows: the image width by `rows`, rounded up to the local size.
+// One launch over a band of rows: the window's columns (the image width without a window) by `rows`, rounded up
+// to the local size. The window's first column is the launch's global offset, so the kernels see the pixel
+// coordinates of the full image and give the same bits.
 cl::Event launch_band(cl::CommandQueue& q, cl::Kernel& k, const PackedScene& s, std::size_t rows,
                       const LaunchOptions& opt) {
   cl::Event e;
-  q.enqueueNDRangeKernel(k, cl::NullRange,
-                         cl::NDRange(round_up(s.camera.width, opt.local_x), round_up(rows, opt.local_y)),
+  const std::size_t x0 = opt.window_width > 0 ? opt.window_x : 0;
+  const std::size_t w = opt.window_width > 0 ? opt.window_width : s.camera.width;
+  q.enqueueNDRangeKernel(k, x0 > 0 ? cl::NDRange(x0, 0) : cl::NullRange,
+                         cl::NDRange(round_up(w, opt.local_x), round_up(rows, opt.local_y)),
                          cl::NDRange(opt.local_x, opt.local_y), nullptr, &e);
   return e;
 }
@@ -283,24 +318,53 @@ cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const Packed
 
 }  // namespace
 
+DeviceMemory device_memory(const PackedScene& s, const LaunchOptions& opt) {
+  // The same buffers as DeviceScene and BandBuffers above.
+  DeviceMemory m;
+  m.scene_bytes = buffer_bytes(s.nodes) + (s.features.packets && s.features.bvh4 ? buffer_bytes(s.nodes4) : 0) +
+                  buffer_bytes(s.tri_verts) + buffer_bytes(s.triangles) + buffer_bytes(s.objects) +
+                  buffer_bytes(s.anisotropy) + buffer_bytes(s.positions) + buffer_bytes(s.normals) +
+                  buffer_bytes(s.colors) + (s.features.packets ? sizeof(PclLight) : buffer_bytes(s.lights)) +
+                  (s.features.packets ? buffer_bytes(s.light_soa) : sizeof(float)) + buffer_bytes(s.gouraud_slot) +
+                  sizeof(cl_float4) * std::max<std::size_t>(1, 2 * s.gouraud_vertices.size());
+  const std::size_t rows = round_up(std::max<std::size_t>(1, opt.band_rows), opt.local_y);
+  const std::size_t pixels = s.camera.width * std::min(rows, round_up(s.camera.height, opt.local_y));
+  m.band_bytes = pixels * (sizeof(PclHit) + sizeof(cl_float4) + sizeof(cl_uint));
+  return m;
+}
+
 Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderStats& stats) {
   prepare(s.features);
   return cl_guard([&] {
     const cl::Context& ctx = impl_->context;
     cl::CommandQueue& q = impl_->queue;
     const cl::Program& prog = *impl_->current;
-    const std::size_t W = s.camera.width, H = s.camera.height, npix = W * H;
+    const std::size_t W = s.camera.width, H = s.camera.height;
+    // The window (the whole image without one): columns [x0, x0 + CW), rows [y0, y0 + CH).
+    const bool windowed = opt.window_width > 0;
+    const std::size_t x0 = windowed ? opt.window_x : 0, y0 = windowed ? opt.window_y : 0;
+    const std::size_t CW = windowed ? opt.window_width : W, CH = windowed ? opt.window_height : H;
+    PHONGCL_CHECK(x0 + CW <= W && y0 + CH <= H && CW > 0 && CH > 0, "render window inside the image");
     DeviceScene d(ctx, s);
     BandBuffers band(ctx, s, opt);
 
+    // Warm-up: each stage once on rows past the image's end (every work-item returns at once), so that PoCL's
+    // compile for this local size and offset is counted as build_kernels, not as the render.
+    {
+      const auto t_warm = Clock::now();
+      gouraud_stage(ctx, q, prog, s, d, /*warm_up=*/true);
+      primary_stage(q, prog, s, s.camera, d, band, H, 1, opt);
+      shade_stage(q, prog, s, s.camera, d, band, H, 1, opt);
+      q.finish();
+      stats.seconds.build_kernels += seconds_since(t_warm);
+    }
+
     auto t_render = Clock::now();
     std::uint64_t shadow_rays = gouraud_stage(ctx, q, prog, s, d);
-    Image out(static_cast<int>(W), static_cast<int>(H));
+    Image out(static_cast<int>(CW), static_cast<int>(CH));
     std::uint64_t nonfinite = 0;
     std::vector<cl_float4> pixels(band.pixels);
     std::vector<cl_uint> rays(band.pixels);
-    const bool tty = opt.progress && isatty(STDERR_FILENO);
-    bool progress_shown = false;
     // Supersampling (SCENE_FORMAT.md "Camera"): each band runs the primary and shade stages once per sub-sample,
     // sub = j k + i in order, the shade kernel adding each to the band's colour sum on the device; the host divides
     // the sum by k^2 once. Memory stays one band's, whatever k; the order of the sum is fixed, so the bits do not
@@ -308,10 +372,13 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     const std::uint32_t k = std::max<std::uint32_t>(1, s.camera.samples);
     const std::uint32_t subsamples = s.features.supersampling ? k * k : 1;
     const float sample_count = static_cast<float>(subsamples);
-    for (std::size_t row0 = 0; row0 < H; row0 += band.rows) {
+    stats.row_shadow_rays.assign(CH, 0);
+    ProgressLine progress(opt.progress, opt.progress_always, opt.progress_label, opt.row_work, y0, CH,
+                          static_cast<double>(CW) / static_cast<double>(W));
+    for (std::size_t row0 = y0; row0 < y0 + CH; row0 += band.rows) {
       throw_if_interrupted();
-      const std::size_t rows = std::min(band.rows, H - row0);
-      const std::size_t n = W * rows;
+      const std::size_t rows = std::min(band.rows, y0 + CH - row0);
+      const std::size_t n = W * rows;  // the band's buffers are indexed by full-image columns
       for (std::uint32_t sub = 0; sub < subsamples; ++sub) {
         if (sub > 0) throw_if_interrupted();
         PclCamera cam = s.camera;
@@ -320,34 +387,35 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
         cl::Event es = shade_stage(q, prog, s, cam, d, band, row0, rows, opt);
         // The ray counts of each sub-sample are read and summed here (no per-pixel sum that could overflow).
         q.enqueueReadBuffer(band.rays, CL_TRUE, 0, sizeof(cl_uint) * n, rays.data());
-        for (std::size_t i = 0; i < n; ++i) shadow_rays += rays[i];
+        for (std::size_t r = 0; r < rows; ++r) {
+          std::uint64_t row_rays = 0;
+          for (std::size_t x = x0; x < x0 + CW; ++x) row_rays += rays[r * W + x];
+          stats.row_shadow_rays[row0 - y0 + r] += row_rays;
+          shadow_rays += row_rays;
+        }
         stats.stage_seconds_primary.push_back(event_seconds(ep));
         stats.stage_seconds_shade.push_back(event_seconds(es));
       }
       q.enqueueReadBuffer(band.image, CL_TRUE, 0, sizeof(cl_float4) * n, pixels.data());
-      for (std::size_t i = 0; i < n; ++i) {
-        for (int c = 0; c < 3; ++c) {
-          float v = pixels[i].s[c];
-          if (subsamples > 1) v /= sample_count;  // the box filter's mean
-          // No pixel is ever NaN or infinite: count and zero them (a kernel bug or overflowing input).
-          if (!std::isfinite(v)) {
-            ++nonfinite;
-            v = 0.0f;
+      for (std::size_t r = 0; r < rows; ++r)
+        for (std::size_t x = 0; x < CW; ++x)
+          for (int c = 0; c < 3; ++c) {
+            float v = pixels[r * W + x0 + x].s[c];
+            if (subsamples > 1) v /= sample_count;  // the box filter's mean
+            // No pixel is ever NaN or infinite: count and zero them (a kernel bug or overflowing input).
+            if (!std::isfinite(v)) {
+              ++nonfinite;
+              v = 0.0f;
+            }
+            out.rgb[((row0 - y0 + r) * CW + x) * 3 + c] = v;
           }
-          out.rgb[(row0 * W + i) * 3 + c] = v;
-        }
-      }
-      if (tty && seconds_since(t_render) > 1.0) {
-        std::fprintf(stderr, "\rrendering: %3d%%", static_cast<int>(100.0 * (row0 + rows) / H));
-        std::fflush(stderr);
-        progress_shown = true;
-      }
+      const double primary = static_cast<double>(CW) * static_cast<double>(row0 + rows - y0) * subsamples;
+      progress.update(row0 + rows, primary + static_cast<double>(shadow_rays), seconds_since(t_render));
     }
-    if (progress_shown) std::fprintf(stderr, "\r               \r");
     throw_if_interrupted();
     stats.seconds.render = seconds_since(t_render);
     stats.shadow_rays = shadow_rays;
-    stats.primary_rays = static_cast<std::uint64_t>(npix) * subsamples;
+    stats.primary_rays = static_cast<std::uint64_t>(CW * CH) * subsamples;
     stats.nonfinite_pixels = nonfinite;
     return out;
   });

@@ -26,8 +26,22 @@ struct DeviceSelection {
 struct LaunchOptions {
   int local_x = 8, local_y = 8;  // explicit local size (DESIGN.md: PoCL load balance)
   int band_rows = 64;            // rows per shade launch (progress and interrupt granularity)
-  bool progress = false;         // progress line on stderr (renders longer than a second)
+  bool progress = false;         // progress line on stderr when it is a terminal (renders longer than a second)
+  bool progress_always = false;  // ... from the first band on, also when stderr is not a terminal (a line per band)
+  std::string progress_label = "rendering";
+  // The window of the image to render, in pixels of the full camera image (x0, y0, width, height); width 0: all of
+  // it. The output is the window's size, its pixels the same bits as the same pixels of the full render.
+  int window_x = 0, window_y = 0, window_width = 0, window_height = 0;
+  // The expected work (primary + shadow rays) of each row of the full image (app/pilot.h), which weights the
+  // progress line; empty: the rows still to come are estimated from the rays per row measured so far.
+  std::vector<double> row_work;
 };
+
+// Bytes of the device buffers a render of `scene` allocates (the scene's buffers and one band's).
+struct DeviceMemory {
+  std::size_t scene_bytes = 0, band_bytes = 0;
+};
+DeviceMemory device_memory(const PackedScene& scene, const LaunchOptions& options);
 
 // "phongcl devices": every platform and device, one line each.
 std::string list_devices();
@@ -55,9 +69,13 @@ class ClRenderer {
   std::string device_name() const;
   std::string platform_name() const;
   std::string platform_version() const;
+  std::size_t max_work_group_size() const;  // CL_DEVICE_MAX_WORK_GROUP_SIZE (the limit of --local-size)
 
   // Builds (or fetches from the cache) the program for these features; returns the seconds it took.
   double prepare(const KernelFeatures& features);
+  // Renders the image (or its window). PoCL compiles each kernel again for every new local size at its first
+  // launch, so the stages are first launched once on a range with nothing to do; that time is added to
+  // stats.seconds.build_kernels and seconds.render is the kernels' own time.
   Image render(const PackedScene& scene, const LaunchOptions& options, RenderStats& stats);
 
   // The primary-hit stage alone, for every pixel (the CPU peers of `bench` shade from the kernel's own hits); with

@@ -18,6 +18,7 @@ struct RenderStats {
   std::uint64_t nonfinite_pixels = 0;
   PhaseSeconds seconds;
   std::vector<double> stage_seconds_primary, stage_seconds_shade;  // OpenCL profiling, per launch
+  std::vector<std::uint64_t> row_shadow_rays;  // shadow rays of each rendered row (the pilot's work estimate)
 };
 
 }  // namespace phongcl
