@@ -13,9 +13,10 @@
 
 namespace phongcl {
 namespace {
-Image render_with(ClRenderer& r, const std::filesystem::path& file, SceneOverrides ov, RenderStats& st) {
+Image render_with(ClRenderer& r, const std::filesystem::path& file, SceneOverrides ov, RenderStats& st,
+                  const LaunchOptions& launch = {}) {
   PreparedScene p = prepare_scene(file, ov);
-  return r.render(p.packed, LaunchOptions{}, st);
+  return r.render(p.packed, launch, st);
 }
 }  // namespace
 
@@ -29,7 +30,10 @@ std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::p
     ov.has_sampling = true;
     ov.sampling = Sampling::stratified;
     RenderStats st;
-    reference = render_with(renderer, file, ov, st);
+    LaunchOptions launch;
+    launch.progress = o.progress;
+    launch.progress_label = "rendering the reference (" + std::to_string(o.reference_samples) + " samples per light)";
+    reference = render_with(renderer, file, ov, st, launch);
   }
   std::vector<SweepPoint> points;
   for (Sampling pattern : o.patterns)

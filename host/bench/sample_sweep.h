@@ -29,6 +29,7 @@ struct SweepOptions {
   std::optional<std::filesystem::path> reference_image;
   int repeat = 3;
   SceneOverrides size;                     // width/height overrides
+  bool progress = false;                   // a progress line while the reference renders (a terminal only)
 };
 
 std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& scene_file,

@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "cl/cl_renderer.h"
+#include "app/command_options.h"
+#include "app/output_files.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "image/contact_sheet.h"
@@ -33,7 +35,7 @@ struct NormalsArgs {
   bool convergence = false, no_peer = false, shuffle = false;
 };
 
-void render_sheet(const NormalsArgs& a, const std::vector<std::string>& schemes, bool crease_given) {
+Image render_sheet(const NormalsArgs& a, const std::vector<std::string>& schemes, bool crease_given) {
   std::vector<std::string> ours;
   for (const auto& s : schemes)
     if (s != "openmesh") ours.push_back(s);
@@ -81,9 +83,9 @@ void render_sheet(const NormalsArgs& a, const std::vector<std::string>& schemes,
                 e.max_abs, e.max_x, e.max_y);
   }
   const Image sheet = contact_sheet(tiles, labels, static_cast<int>(renders.size()));
-  write_image(sheet, a.output);
-  std::printf("wrote %s (%dx%d): row 1 one render per scheme, row 2 flat shading and differences x%g\n",
+  std::printf("%s (%dx%d): row 1 one render per scheme, row 2 flat shading and differences x%g\n",
               a.output.c_str(), sheet.width, sheet.height, a.diff_scale);
+  return sheet;
 }
 
 int run_normals(const NormalsArgs& a, bool crease_given) {
@@ -102,6 +104,10 @@ int run_normals(const NormalsArgs& a, bool crease_given) {
   if (isa == std::end(isas)) throw UsageError("--isa: expected best, avx512, avx2 or baseline, got '" + a.isa + "'");
   if (!normals_detail::select_vector_isa(isa->second))
     throw UsageError("--isa " + a.isa + ": this CPU (or build) cannot run it");
+  // Outputs are checked before any work and written together at the end (app/output_files.h).
+  OutputFiles outputs;
+  outputs.add_text("--csv", a.csv);
+  if (!a.render.empty()) outputs.add_image("-o", a.output);
   ComparisonOptions opt;
   opt.schemes = parse_scheme_list(a.weights);
   if (!a.no_peer && std::find(opt.schemes.begin(), opt.schemes.end(), "openmesh") == opt.schemes.end())
@@ -129,6 +135,7 @@ int run_normals(const NormalsArgs& a, bool crease_given) {
     ComparisonInput in;
     if (!a.mesh.empty()) {
       in.mesh = load_mesh(a.mesh);
+      for (const std::string& w : in.mesh.warnings) warn(w);
       in.surface = std::filesystem::path(a.mesh).filename().string();
       in.tessellation = "mesh-vs-mean";  // no ground truth: the error columns are against the mean of the schemes
     } else {
@@ -145,17 +152,23 @@ int run_normals(const NormalsArgs& a, bool crease_given) {
     csv += csv_rows(r);
     std::cout << format_table(r);
   }
-  if (!a.csv.empty()) {
-    write_text_file_atomic(a.csv, csv);
-    std::printf("wrote %s\n", a.csv.c_str());
+  if (!a.csv.empty()) outputs.stage_text(a.csv, csv);
+  if (!a.render.empty()) {
+    // The contact sheet renders the scene's own objects with each scheme: the mesh file is in the table only.
+    if (!a.mesh.empty())
+      warn("--render " + a.render + " renders that scene's own objects with each scheme; the mesh " + a.mesh +
+           " is compared in the table above but is not in the renders");
+    outputs.stage_image(a.output, render_sheet(a, opt.schemes, crease_given));
   }
-  if (!a.render.empty()) render_sheet(a, opt.schemes, crease_given);
+  outputs.commit();
+  if (!a.csv.empty()) std::printf("wrote %s\n", a.csv.c_str());
+  if (!a.render.empty()) std::printf("wrote %s\n", a.output.c_str());
   return exit_ok;
 }
 
 }  // namespace
 
-CLI::App* add_normals_command(CLI::App& app, std::function<int()>& action) {
+CLI::App* add_normals_command(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<NormalsArgs>();
   CLI::App* sub = app.add_subcommand(
       "normals", "compare vertex-normal weightings (error against closed forms, speed, renders; docs/NORMALS.md)");
@@ -186,7 +199,16 @@ CLI::App* add_normals_command(CLI::App& app, std::function<int()>& action) {
   sub->add_option("--device", args->device, "OpenCL device: index or name substring");
   sub->callback([sub, args, &action]() {
     const bool crease_given = sub->count("--crease-angle") > 0;
-    action = [args, crease_given]() { return run_normals(*args, crease_given); };
+    // With a mesh file the analytic surface's options select nothing: say so rather than ignore them silently.
+    if (!args->mesh.empty())
+      for (const char* o : {"--surface", "--tessellation", "--resolution", "--offset"})
+        if (sub->count(o) > 0)
+          warn(std::string(o) + " does nothing with a mesh file (" + args->mesh +
+               "): it chooses the analytic surface, which the mesh replaces");
+    if (args->render.empty())
+      for (const char* o : {"--output", "--diff-scale", "--width", "--height", "--platform", "--device"})
+        if (sub->count(o) > 0) warn(std::string(o) + " does nothing without --render SCENE");
+    action = [args, crease_given](const Invocation&) { return run_normals(*args, crease_given); };
   });
   return sub;
 }

@@ -1,14 +1,4 @@
-// The "phongcl normals" subcommand (issue 3, docs/NORMALS.md): registers its options with CLI11 and sets `action`
-// to the function main() runs when the subcommand was given.
+// The "phongcl normals" subcommand (docs/NORMALS.md): registers its options with CLI11 like every subcommand
+// (app/commands.h, which declares add_normals_command) and sets `action` to the function main() runs.
 #pragma once
-#include <functional>
-
-#include <CLI/CLI.hpp>
-
-namespace phongcl {
-
-// Adds "normals" to app. After app.parse(), if the subcommand was given, action holds its body (returning an exit
-// code; errors are thrown as core/error.h types). Call once, before parsing.
-CLI::App* add_normals_command(CLI::App& app, std::function<int()>& action);
-
-}  // namespace phongcl
+#include "app/commands.h"

@@ -1,0 +1,85 @@
+// `phongcl sweep`: speed against error over light-sample counts and patterns (bench/sample_sweep.h). A scene with
+// no area or volume light is refused: the overrides would change nothing and every row would be the same render.
+#include <cstdio>
+
+#include "app/command_options.h"
+#include "app/commands.h"
+#include "app/output_files.h"
+#include "bench/sample_sweep.h"
+#include "cl/cl_renderer.h"
+#include "core/error.h"
+#include "scene/scene_reader.h"
+
+namespace phongcl {
+namespace {
+
+struct SweepArgs {
+  std::string scene, samples = "4,16,64,256", sampling = "stratified", reference, json, csv, platform, device;
+  SceneOptions scene_options;
+  int repeat = 3;
+  long long reference_samples = 4096;
+  bool quiet = false;
+};
+
+int run_sweep_command(const SweepArgs& a) {
+  SweepOptions o;
+  for (const std::string& s : split_list(a.samples, "--samples"))
+    o.samples.push_back(parse_count(s, "--samples", 1, 16777216));
+  for (const std::string& s : split_list(a.sampling, "--sampling")) o.patterns.push_back(parse_sampling(s));
+  check_range("--reference-samples", a.reference_samples, 1, 16777216);
+  check_range("--repeat", a.repeat, 1, 1000000);
+  o.reference_samples = static_cast<std::uint32_t>(a.reference_samples);
+  if (!a.reference.empty()) o.reference_image = a.reference;
+  o.repeat = a.repeat;
+  o.size = scene_overrides(a.scene_options);
+  o.progress = !a.quiet;
+  OutputFiles outputs;
+  outputs.add_text("--json", a.json);
+  outputs.add_text("--csv", a.csv);
+  // Only area and volume lights have samples to sweep: without one, every row would be the same image.
+  const Scene scene = read_scene(a.scene);
+  bool sampled = false;
+  for (const Light& l : scene.lights) sampled = sampled || l.type == LightType::area || l.type == LightType::volume;
+  if (!sampled)
+    throw UsageError("sweep " + a.scene +
+                     ": the scene has no area or volume light, so --samples and --sampling "
+                     "change nothing (every row would be the same render)");
+  ClRenderer renderer(DeviceSelection{a.platform, a.device});
+  const auto pts = run_sweep(renderer, a.scene, o);
+  std::printf("%s: error against %s\n", a.scene.c_str(),
+              a.reference.empty()
+                  ? ("stratified, " + std::to_string(a.reference_samples) + " samples per light").c_str()
+                  : a.reference.c_str());
+  std::fputs(sweep_table(pts).c_str(), stdout);
+  if (!a.json.empty()) outputs.stage_text(a.json, sweep_json(pts, a.scene));
+  if (!a.csv.empty()) outputs.stage_text(a.csv, sweep_csv(pts));
+  outputs.commit();
+  return exit_ok;
+}
+
+}  // namespace
+
+CLI::App* add_sweep_command(CLI::App& app, CommandAction& action) {
+  auto a = std::make_shared<SweepArgs>();
+  CLI::App* sub = app.add_subcommand("sweep", "speed against error over light-sample counts and patterns");
+  sub->add_option("scene", a->scene, "scene file")->required();
+  sub->add_option("--samples", a->samples, "comma list of sample counts (default 4,16,64,256)");
+  sub->add_option("--sampling", a->sampling, "comma list of patterns (default stratified)");
+  sub->add_option("--reference", a->reference, "reference image (default: a render with --reference-samples)");
+  sub->add_option("--reference-samples", a->reference_samples, "samples per light of the reference (4096)");
+  sub->add_option("--repeat", a->repeat, "repetitions per point (default 3)");
+  add_size_options(*sub, a->scene_options);
+  sub->add_option("--json", a->json, "write the table as JSON");
+  sub->add_option("--csv", a->csv, "write the table as CSV");
+  sub->add_option("--platform", a->platform, "OpenCL platform: index or name substring");
+  sub->add_option("--device", a->device, "OpenCL device: index or name substring");
+  sub->add_flag("-q,--quiet", a->quiet, "no progress line");
+  sub->callback([sub, a, &action]() {
+    note_given(*sub, a->scene_options);
+    a->scene_options.samples_given = false;  // sweep's --samples is its list, not the override
+    action = [a](const Invocation&) { return run_sweep_command(*a); };
+  });
+  return sub;
+}
+
+}  // namespace phongcl
