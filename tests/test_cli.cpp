@@ -216,7 +216,7 @@ TEST_F(Cli, KernelBuildFailureReportsLogAndOptions) {
 }
 
 TEST_F(Cli, InterruptLeavesNoOutput) {
-  // A render that takes seconds; SIGINT half a second in.
+  // A render that takes seconds; SIGINT once its first band is done.
   const auto g = write("slow.json", scene(R"({"shape": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m",
                                                "subdivisions": 6})", R"({"m": {"kd": [1, 1, 1]}})",
                                           R"("width": 1024, "height": 1024)")
@@ -231,15 +231,28 @@ TEST_F(Cli, InterruptLeavesNoOutput) {
                R"({"type": "area", "shape": "rect", "corner": [-1, 3, -1], "u": [2, 0, 0], "v": [0, 0, 2],
                    "radiance": [1, 1, 1], "samples": 4096, "sampling": "grid"}, )");
   std::ofstream(g) << text;
+  // The readiness signal is the first progress line on stderr (--progress prints one per band even into a pipe):
+  // the render has then started, whatever the machine's load; SIGINT then, not after a guessed delay.
+  int err[2];
+  ASSERT_EQ(pipe(err), 0);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     const std::string out = (dir_ / "out.png").string();
-    execl(PHONGCL_BINARY, PHONGCL_BINARY, "render", g.c_str(), "-o", out.c_str(), "-q", nullptr);
+    close(err[0]);
+    dup2(err[1], STDERR_FILENO);
+    execl(PHONGCL_BINARY, PHONGCL_BINARY, "render", g.c_str(), "-o", out.c_str(), "-q", "--progress", nullptr);
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  close(err[1]);
+  std::string seen;
+  char buf[256];
+  ssize_t n;
+  while (seen.find("rendering") == std::string::npos && (n = read(err[0], buf, sizeof buf)) > 0) seen.append(buf, n);
+  ASSERT_NE(seen.find("rendering"), std::string::npos) << "no progress line: " << seen;
   kill(pid, SIGINT);
+  while ((n = read(err[0], buf, sizeof buf)) > 0) seen.append(buf, n);
+  close(err[0]);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
