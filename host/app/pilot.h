@@ -1,6 +1,7 @@
-// A pilot render: the scene at a small fraction of its size (same framing), whose measured rays per row predict
-// the work of each row of the full render (the progress line's weights) and, with its rays per second, the render
-// time (`phongcl info`). The pilot's rays are an estimate, not a bound: a small pilot misses thin features.
+// A pilot render: the scene at a small fraction of its size (same framing), in launches of a few rows each. The
+// kernel time of each launch predicts the work of the rows of the full render it covers (the progress line's
+// weights); its rays per row and rays per second predict the shadow rays and the render time (`phongcl info`).
+// These are estimates, not bounds: a small pilot misses thin features and runs a small launch less efficiently.
 #pragma once
 #include <cstdint>
 #include <vector>

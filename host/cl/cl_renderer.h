@@ -32,7 +32,7 @@ struct LaunchOptions {
   // The window of the image to render, in pixels of the full camera image (x0, y0, width, height); width 0: all of
   // it. The output is the window's size, its pixels the same bits as the same pixels of the full render.
   int window_x = 0, window_y = 0, window_width = 0, window_height = 0;
-  // The expected work (primary + shadow rays) of each row of the full image (app/pilot.h), which weights the
+  // The expected work of each row of the full image (a pilot's kernel time, app/pilot.h), which weights the
   // progress line; empty: the rows still to come are estimated from the rays per row measured so far.
   std::vector<double> row_work;
 };

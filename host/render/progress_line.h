@@ -1,6 +1,6 @@
 // The progress line of a render on stderr: "rendering  42%, 3.1 s, about 4.2 s left". The percentage is of the
-// expected work in rays (primary + shadow), not of rows: from a pilot's per-row estimate when there is one
-// (app/pilot.h), else the rows still to come are extrapolated from the rays per row measured so far. On a terminal
+// expected work, not of rows: a pilot's per-row kernel time when there is one (app/pilot.h), else rays (primary +
+// shadow), the rows still to come extrapolated from the rays per row measured so far. On a terminal
 // it is one line rewritten in place, shown once the render has taken a second; `always` prints it from the first
 // band on, one line per band, also into a pipe or file.
 #pragma once
