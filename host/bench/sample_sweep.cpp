@@ -13,9 +13,10 @@
 
 namespace phongcl {
 namespace {
-Image render_with(ClRenderer& r, const std::filesystem::path& file, SceneOverrides ov, RenderStats& st) {
+Image render_with(ClRenderer& r, const std::filesystem::path& file, SceneOverrides ov, RenderStats& st,
+                  const LaunchOptions& launch = {}) {
   PreparedScene p = prepare_scene(file, ov);
-  return r.render(p.packed, LaunchOptions{}, st);
+  return r.render(p.packed, launch, st);
 }
 }  // namespace
 
@@ -65,7 +66,10 @@ std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::p
     reference = read_image(*o.reference_image);
   } else {
     RenderStats st;
-    reference = render_with(renderer, file, sweep_reference_overrides(o), st);
+    LaunchOptions launch;
+    launch.progress = o.progress;
+    launch.progress_label = "rendering the reference (" + std::to_string(o.reference_samples) + " samples per light)";
+    reference = render_with(renderer, file, sweep_reference_overrides(o), st, launch);
   }
   std::vector<SweepPoint> points;
   for (const auto& [pattern, n] : sweep_rows(o)) {

@@ -30,11 +30,12 @@ struct SweepOptions {
   std::optional<std::filesystem::path> reference_image;
   int repeat = 3;
   SceneOverrides size;                     // width/height overrides
+  bool progress = false;                   // a progress line while the reference renders (a terminal only)
 };
 
 std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& scene_file,
                                   const SweepOptions& options);
-// The parts of run_sweep, for a sweep dealt over MPI ranks (mpi/distributed_sweep.h): the overrides of the rendered
+// The parts of run_sweep, for a sweep dealt over MPI ranks (bench/distributed_sweep.h): the overrides of the rendered
 // reference (when no reference image is given), the (pattern, count) of each row in table order, and one row.
 SceneOverrides sweep_reference_overrides(const SweepOptions& options);
 std::vector<std::pair<Sampling, std::uint32_t>> sweep_rows(const SweepOptions& options);

@@ -1,4 +1,4 @@
-// Kernel source assembly (DESIGN.md "Kernels: embedded, specialised, cached"): the entry file's text with every
+// Kernel source assembly (docs/KERNELS.md): the entry file's text with every
 // #include "x" inlined from the embedded table (or from --kernel-dir on disk, through the same code), each file
 // wrapped in #line directives so that build errors name the real file and line.
 #pragma once

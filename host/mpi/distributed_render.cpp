@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/error.h"
 #include "mpi/mpi_session.h"
 #include "mpi/task_dealer.h"
 #include "mpi/wire.h"
@@ -42,6 +43,8 @@ std::size_t dealt_band_rows(std::size_t height, int ranks, const LaunchOptions& 
 
 Image render_over_ranks(ClRenderer& r, const PackedScene& s, const LaunchOptions& options, RenderStats& stats) {
   if (!mpi_distributed()) return r.render(s, options, stats);
+  if (options.window_width > 0)
+    throw UsageError("--crop: not supported over MPI ranks (render the window in one process)");
   settle_setup();
   const auto t_render = Clock::now();
   const std::size_t W = s.camera.width, H = s.camera.height;

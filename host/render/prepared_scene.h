@@ -1,4 +1,4 @@
-// The host half of the data flow (DESIGN.md): scene file -> Scene -> world geometry with vertex normals -> light
+// The host half of the data flow: scene file -> Scene -> world geometry with vertex normals -> light
 // samples -> BVH -> packed kernel buffers, each phase timed for --stats.
 #pragma once
 #include <filesystem>

@@ -28,6 +28,7 @@ struct RenderStats {
   // receiving bands and placing them into the image. Empty and 0 in one process.
   std::vector<RankStats> ranks;
   double imbalance = 0, gather_seconds = 0;
+  std::vector<std::uint64_t> row_shadow_rays;  // shadow rays of each rendered row (the pilot's work estimate)
 };
 
 }  // namespace phongcl

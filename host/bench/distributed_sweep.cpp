@@ -1,5 +1,5 @@
-// Sweep rows dealt over the MPI ranks (mpi/distributed_sweep.h).
-#include "mpi/distributed_sweep.h"
+// Sweep rows dealt over the MPI ranks (bench/distributed_sweep.h).
+#include "bench/distributed_sweep.h"
 
 #include <optional>
 
