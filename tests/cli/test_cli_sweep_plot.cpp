@@ -13,6 +13,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "bench/sweep_plot.h"
+#include "cli_support.h"
 
 namespace phongcl {
 namespace {
@@ -48,21 +49,8 @@ TEST(SweepPlot, ParetoFrontKeepsTheUnbeatenPoints) {
   EXPECT_EQ(pareto_front(pts), (std::vector<std::size_t>{4, 0, 1, 3}));
 }
 
-struct CliResult {
-  int code = -1;
-  std::string output;
-};
-
-CliResult run(const std::string& args) {
-  CliResult r;
-  FILE* p = popen((std::string(PHONGCL_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using cli_test::CliRun;
+using cli_test::run;
 
 fs::path scratch(const char* name) {
   const fs::path d = fs::temp_directory_path() / ("phongcl-plot-test-" + std::to_string(getpid()) + "-" + name);
@@ -74,7 +62,7 @@ fs::path scratch(const char* name) {
 TEST(SweepPlot, DrawsThePng) {
   const fs::path dir = scratch("draw");
   const fs::path png = dir / "sweep.png";
-  const CliResult r = run(std::string("sweep ") + PHONGCL_DATA_DIR + "/scenes/area_lights.json --width 16 --height 12 "
+  const CliRun r = run(std::string("sweep ") + PHONGCL_DATA_DIR + "/scenes/area_lights.json --width 16 --height 12 "
                     "--samples 4,16,64 --sampling stratified,random --reference-samples 256 --repeat 1 --plot " +
                     png.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -93,7 +81,7 @@ TEST(SweepPlot, DrawsThePng) {
 TEST(SweepPlot, BadPathsAreRefusedBeforeRendering) {
   const fs::path dir = scratch("bad");
   const std::string scene = std::string(PHONGCL_DATA_DIR) + "/scenes/area_lights.json --width 16 --height 12 ";
-  CliResult r = run("sweep " + scene + "--plot " + (dir / "sweep.jpg").string());
+  CliRun r = run("sweep " + scene + "--plot " + (dir / "sweep.jpg").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--plot " + (dir / "sweep.jpg").string() + ": expected a .png file"), std::string::npos)
       << r.output;
