@@ -199,7 +199,7 @@ TEST(DevicePackets, NoCracksBetweenCoplanarTriangles) {
   EXPECT_EQ(through, 0);  // interiors and edges: watertight
   // At a vertex the Pluecker edge functions of the edges through it are rounding noise of either sign, and when
   // all of a fan's come out with one sign no triangle of the fan claims the ray (Woop et al. 2013 avoid this with a
-  // per-ray shear, the scalar path's test). Measured: 9 of 3,657 here; 60 with FP contraction, which fails the bound.
+  // per-ray shear, the primary rays' test). Measured: 9 of 3,657 here; 60 with FP contraction, which fails the bound.
   EXPECT_LT(vertex_through, vertex_aimed / 100);
   std::printf("grid: %d edge and interior rays, %d through; %d vertex-aimed rays, %d through\n", inside, through,
               vertex_aimed, vertex_through);
