@@ -10,10 +10,12 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
 #include "core/error.h"
+#include "reference/exact_lights.h"
 #include "reference/reference_accel.h"
 
 namespace phongcl {
@@ -53,6 +55,16 @@ struct Context {
   dvec3 eye;
   std::vector<double> fan_magnitude;  // per vertex: max over its triangles of their vertices' |p - eye|_inf
   std::vector<dvec3> object_axis;     // per object: a = normalize(M3 axis) of an anisotropic material, else 0
+  // ReferenceOptions::exact_lights: per Scene::lights entry, the exact integral of an area or volume light (its
+  // samples are then skipped), empty for the others.
+  std::vector<std::optional<ref::ExactLight>> exact;
+  ref::ExactTolerance tolerance;
+};
+
+// The estimated error and the work of the exact integrals of one pixel or of the whole image.
+struct ExactTally {
+  double error = 0.0;  // the pixel's estimated absolute error, summed over lights, channels at their largest
+  long evaluations = 0, unconverged = 0;
 };
 
 // The material terms at one shading point.
@@ -83,6 +95,20 @@ double anisotropic_spec(const Anisotropy& an, const dvec3& a, const dvec3& n, co
   return std::pow(std::max(0.0, glm::dot(n, h)), e);
 }
 
+// The specular factor of docs/FORMAT.md "Shading" for the unit direction l to a light point, with k = N.l > 0.
+double specular_factor(const Context& ctx, const Surface& m, const dvec3& n, const dvec3& v, const dvec3& l,
+                       double k) {
+  if (m.anisotropic) return anisotropic_spec(m.anisotropic->anisotropy, m.axis, n, l, v);
+  if (ctx.scene.render.specular_model == SpecularModel::blinn) {
+    const double hl = glm::length(l + v);
+    return hl > 0.0 ? std::pow(std::max(0.0, glm::dot(n, (l + v) / hl)), m.shininess) : 0.0;
+  }
+  const dvec3 refl = 2.0 * k * n - l;  // reflect(-l, N)
+  return std::pow(std::max(0.0, glm::dot(v, refl)), m.shininess);
+}
+
+double max_component(const dvec3& c) { return std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z)}); }
+
 // How a shadow ray leaves the shading point.
 struct ShadowOrigin {
   dvec3 point{0.0};
@@ -111,11 +137,26 @@ bool blocked(const Context& ctx, const ShadowOrigin& so, const dvec3& l, const L
 // docs/FORMAT.md "Shading": the sum over all light samples (in sample order) of
 // kd I k / r^2 + ks I spec / r^2 at point p with unit shading normal n and unit view vector v, shadows included.
 dvec3 direct_lighting(const Context& ctx, const dvec3& p, const dvec3& n, const dvec3& v, const Surface& m,
-                      const ShadowOrigin& so) {
+                      const ShadowOrigin& so, ExactTally& tally) {
   const bool shadows = ctx.scene.render.shadows;
-  const bool blinn = ctx.scene.render.specular_model == SpecularModel::blinn;
   dvec3 sum(0.0);
+  const bool has_specular = m.ks != dvec3(0.0);
+  for (std::size_t i = 0; i < ctx.exact.size(); ++i) {
+    if (!ctx.exact[i]) continue;
+    const ref::ExactTerms t = ctx.exact[i]->integrate(
+        p, n,
+        has_specular ? ref::SpecularFactor([&](const dvec3& l) { return specular_factor(ctx, m, n, v, l, glm::dot(n, l)); })
+                     : ref::SpecularFactor(),
+        ctx.tolerance);
+    const Light& light = ctx.scene.lights[i];
+    const dvec3 power = ctx.exact[i]->is_area() ? light.radiance : light.intensity;
+    sum += power * (m.kd * t.diffuse + m.ks * t.specular);
+    tally.error += max_component(power) * std::max(max_component(m.kd), max_component(m.ks)) * t.error;
+    tally.evaluations += t.evaluations;
+    tally.unconverged += t.converged ? 0 : 1;
+  }
   for (const LightSample& s : ctx.lights.samples) {
+    if (!ctx.exact.empty() && ctx.exact[s.light]) continue;  // integrated exactly above
     dvec3 l;
     double r = 0.0, inv_r2 = 1.0;
     if (s.kind == SampleKind::directional) {
@@ -144,16 +185,7 @@ dvec3 direct_lighting(const Context& ctx, const dvec3& p, const dvec3& n, const 
       if (f == 0.0) continue;  // behind a one-sided emitter: no shadow ray
       intensity *= f;
     }
-    double spec = 0.0;
-    if (m.anisotropic) {
-      spec = anisotropic_spec(m.anisotropic->anisotropy, m.axis, n, l, v);
-    } else if (blinn) {
-      const double hl = glm::length(l + v);
-      if (hl > 0.0) spec = std::pow(std::max(0.0, glm::dot(n, (l + v) / hl)), m.shininess);
-    } else {
-      const dvec3 refl = 2.0 * k * n - l;  // reflect(-l, N)
-      spec = std::pow(std::max(0.0, glm::dot(v, refl)), m.shininess);
-    }
+    const double spec = specular_factor(ctx, m, n, v, l, k);
     const dvec3 c = intensity * inv_r2 * (m.kd * k + m.ks * spec);
     if (c == dvec3(0.0)) continue;  // adds nothing whether shadowed or not
     if (shadows && blocked(ctx, so, l, s, r)) continue;
@@ -163,7 +195,7 @@ dvec3 direct_lighting(const Context& ctx, const dvec3& p, const dvec3& n, const 
 }
 
 // The linear colour of one camera ray (docs/FORMAT.md "Camera" gives the ray, "Shading" the rest).
-dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
+dvec3 shade_ray(const Context& ctx, const dvec3& dir, ExactTally& tally) {
   const SceneGeometry& g = ctx.geometry;
   const ref::Ray ray(ctx.eye, dir);
   const ref::Hit hit = ctx.accel.closest_hit(ray, 0.0, std::numeric_limits<double>::infinity());
@@ -207,7 +239,11 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
       const Surface s{obj.vertex_colors ? g.colors[vi] : mat.kd, mat.ks, mat.shininess, anisotropic,
                       ctx.object_axis[object]};
       const ShadowOrigin so{pv, nv, false, ctx.fan_magnitude[vi]};
-      sum += b[i] * direct_lighting(ctx, pv, nv, vv, s, so);
+      ExactTally vertex;
+      sum += b[i] * direct_lighting(ctx, pv, nv, vv, s, so, vertex);
+      tally.error += std::abs(b[i]) * vertex.error;
+      tally.evaluations += vertex.evaluations;
+      tally.unconverged += vertex.unconverged;
     }
     return sum + ambient;
   }
@@ -221,7 +257,7 @@ dvec3 shade_ray(const Context& ctx, const dvec3& dir) {
   const Surface s{kd, mat.ks, mat.shininess, anisotropic, ctx.object_axis[object]};
   const double m = std::max({max_abs(p0 - ctx.eye), max_abs(p1 - ctx.eye), max_abs(p2 - ctx.eye)});
   const ShadowOrigin so{p, ng, true, m};
-  return direct_lighting(ctx, p, n, v, s, so) + ambient;
+  return direct_lighting(ctx, p, n, v, s, so, tally) + ambient;
 }
 
 float to_float(double x) {
@@ -235,6 +271,11 @@ float to_float(double x) {
 
 Image render_reference(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights,
                        int threads) {
+  return render_reference(scene, geometry, lights, threads, ReferenceOptions{}, nullptr);
+}
+
+Image render_reference(const Scene& scene, const SceneGeometry& geometry, const ExpandedLights& lights, int threads,
+                       const ReferenceOptions& options, ExactReport* report) {
   const Camera& cam = scene.camera;
   PHONGCL_CHECK(cam.width >= 1 && cam.height >= 1, "reference renderer: bad image size");
   PHONGCL_CHECK(geometry.normals.size() == geometry.positions.size() &&
@@ -249,13 +290,23 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
 
   const ref::Accel accel(geometry.positions, geometry.triangles);
   PHONGCL_CHECK(geometry.objects.size() == scene.objects.size(), "reference renderer: one ObjectInfo per object");
-  Context ctx{scene, geometry, lights, accel, cam.eye, {}, {}};
+  Context ctx{scene, geometry, lights, accel, cam.eye, {}, {}, {}, {}};
   // docs/FORMAT.md "Anisotropic highlights": a = normalize(M3 axis), M3 the 3x3 part of the object's transform.
   for (std::size_t i = 0; i < geometry.objects.size(); ++i) {
     const Material& m = scene.materials[geometry.objects[i].material];
     dvec3 a(0.0);
     if (m.anisotropic) a = glm::normalize(glm::dmat3(scene.objects[i].transform.matrix()) * m.anisotropy.axis);
     ctx.object_axis.push_back(a);
+  }
+  if (options.exact_lights) {
+    PHONGCL_CHECK(!scene.render.shadows, "reference renderer: exact light integrals are for unshadowed scenes");
+    ctx.tolerance = options.tolerance;
+    for (const Light& l : scene.lights) {
+      if (l.type == LightType::area || l.type == LightType::volume)
+        ctx.exact.emplace_back(std::in_place, l, scene.file);
+      else
+        ctx.exact.emplace_back();
+    }
   }
   std::vector<double> own(geometry.positions.size());
   for (std::size_t i = 0; i < own.size(); ++i) own[i] = max_abs(geometry.positions[i] - cam.eye);
@@ -277,6 +328,8 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
   const int k = scene.render.supersampling;
   PHONGCL_CHECK(k >= 1 && k <= 16, "reference renderer: supersampling out of range");
   Image image(cam.width, cam.height);
+  std::vector<double> pixel_error(static_cast<std::size_t>(cam.width) * cam.height, 0.0);
+  std::atomic<long> evaluations{0}, unconverged{0};
   std::atomic<int> next_row{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
@@ -284,14 +337,18 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
     for (int y = next_row++; y < cam.height; y = next_row++) {
       for (int x = 0; x < cam.width; ++x) {
         dvec3 sum(0.0);
+        ExactTally tally;
         for (int j = 0; j < k; ++j) {
           const double sy = 1.0 - 2.0 * (y + (j + 0.5) / k) / cam.height;
           for (int i = 0; i < k; ++i) {
             const double sx = 2.0 * (x + (i + 0.5) / k) / cam.width - 1.0;
-            sum += shade_ray(ctx, glm::normalize(f + sx * tx * r + sy * ty * u));
+            sum += shade_ray(ctx, glm::normalize(f + sx * tx * r + sy * ty * u), tally);
           }
         }
         const dvec3 c = sum / static_cast<double>(k * k);
+        pixel_error[static_cast<std::size_t>(y) * cam.width + x] = tally.error / static_cast<double>(k * k);
+        evaluations += tally.evaluations;
+        unconverged += tally.unconverged;
         float* px = image.pixel(x, y);
         for (int k = 0; k < 3; ++k) px[k] = to_float(c[k]);
       }
@@ -319,6 +376,18 @@ Image render_reference(const Scene& scene, const SceneGeometry& geometry, const 
     for (auto& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+  if (report) {
+    *report = ExactReport{};
+    double sum2 = 0.0;
+    for (double e : pixel_error) {
+      report->max_error = std::max(report->max_error, e);
+      sum2 += e * e;
+    }
+    report->rms_error = std::sqrt(sum2 / static_cast<double>(pixel_error.size()));
+    report->evaluations = evaluations;
+    report->unconverged = unconverged;
+    report->tolerance = options.tolerance;
+  }
   return image;
 }
 
