@@ -9,6 +9,8 @@
 
 #include "app/command_options.h"
 #include "app/commands.h"
+#include "app/error_target.h"
+#include "app/exact_image.h"
 #include "app/output_files.h"
 #include "app/pilot.h"
 #include "cl/cl_renderer.h"
@@ -35,7 +37,11 @@ double since(Clock::time_point t0) {
 struct RenderArgs {
   std::string scene, output, stats, reference, platform, device, kernel_dir, local_size = "8x8";
   SceneOptions scene_options;
-  bool quiet = false, oracle = false, progress = false;
+  bool quiet = false, oracle = false, progress = false, exact = false;
+  long long exact_samples = -1;  // -1: ExactOptions' default
+  double exact_tolerance = 1e-6;
+  double error_target = 0.0;
+  bool error_target_given = false;
 };
 
 // The pixels of `image` in the window (x, y, w, h).
@@ -58,15 +64,38 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   const SceneOverrides ov = scene_overrides(a.scene_options);
   std::optional<CropWindow> crop;
   if (!a.scene_options.crop.empty()) crop = parse_crop(a.scene_options.crop);
+  if (a.exact) {
+    if (crop) throw UsageError("--exact renders the whole image: it cannot be combined with --crop");
+    if (mpi_size() > 1) throw UsageError("--exact: not supported over MPI ranks (run it in one process)");
+  }
+  if (!(a.exact_tolerance >= 1e-12 && a.exact_tolerance <= 0.1))
+    throw UsageError("--exact-tolerance " + std::to_string(a.exact_tolerance) + ": expected 1e-12 ... 0.1");
 
   // Nothing is loaded before every output can be written: its folder exists and is writable, OIIO has a writer
   // for the image's extension.
   OutputFiles outputs;
   outputs.add_image("-o", a.output);
   outputs.add_text("--stats", a.stats);
-  // The reference image is read first, so a bad path fails before the render.
+  // The reference image is read first, so a bad path fails before the render. `exact`: the exact image, made
+  // after the scene is loaded (app/exact_image.h).
   std::optional<Image> reference;
-  if (!a.reference.empty()) reference = read_image(a.reference);
+  const bool exact_reference = a.reference == "exact";
+  if (exact_reference && (crop || mpi_size() > 1))
+    throw UsageError("--reference exact: the exact image is made whole, in one process (not with --crop or MPI)");
+  if (!a.reference.empty() && !exact_reference) reference = read_image(a.reference);
+  if (a.exact_samples != -1) {
+    if (!a.exact && !exact_reference)
+      throw UsageError("--exact-samples: only with --exact or --reference exact (the samples of its shadows)");
+    check_range("--exact-samples", a.exact_samples, 1, 16777216);
+  }
+  ExactOptions exact_options;
+  if (a.exact_samples != -1) exact_options.visibility_samples = static_cast<std::uint32_t>(a.exact_samples);
+  exact_options.tolerance.relative = a.exact_tolerance;
+  if (a.error_target_given && a.scene_options.samples_given)
+    throw UsageError("--error-target chooses the sample counts: it cannot be combined with --samples");
+  if (a.error_target_given && !(a.error_target > 0.0 && a.error_target < 1.0))
+    throw UsageError("--error-target " + std::to_string(a.error_target) +
+                     ": expected an RMSE between 0 and 1 (e.g. 1e-3)");
   // The device too (a wrong --device, or a local size beyond its limit, fails before the scene is loaded).
   std::optional<std::filesystem::path> kdir;
   if (!a.kernel_dir.empty()) kdir = a.kernel_dir;
@@ -97,6 +126,21 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
     launch.window_height = crop->height;
   }
 
+  std::optional<ErrorTargetPlan> plan;
+  if (a.error_target_given) {
+    ErrorTargetOptions eo;
+    eo.target = a.error_target;
+    plan = plan_error_target(renderer, scene, eo);
+    apply_error_target(scene, *plan);
+    if (!a.quiet) {
+      std::printf("error target %.3g: predicted RMSE %.3g (pilot %dx%d, %d renders, %.2f s)\n", plan->target,
+                  plan->predicted_rmse, plan->pilot_width, plan->pilot_height, plan->pilot_renders,
+                  plan->pilot_seconds);
+      for (const LightCount& c : plan->lights)
+        std::printf("  %s: %s, %u -> %u samples (slope %.2f, predicted %.3g)\n", c.json_path.c_str(),
+                    c.sampling.c_str(), c.scene_samples, c.chosen, c.slope, c.predicted_rmse);
+    }
+  }
   PreparedScene prepared = prepare_scene(std::move(scene));
   prepared.seconds.load += read_seconds;
   for (const std::string& w : prepared.geometry.warnings) warn(w);
@@ -114,19 +158,49 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   report.samples_used = prepared.lights.samples_used;
   report.width = width;
   report.height = height;
+  report.error_target = plan;
 
   st.seconds.build_kernels = renderer.prepare(prepared.packed.features);
   // A progress line that will be seen is weighted by a pilot's rays per row (about 1/256 of a 1024^2 render).
   const bool progress_seen = a.progress || (!a.quiet && isatty(STDERR_FILENO));
   const double rays_per_pixel = prepared.scene.render.supersampling * prepared.scene.render.supersampling;
-  if (progress_seen && double(width) * height * rays_per_pixel >= 512.0 * 512.0) {
+  if (!a.exact && progress_seen && double(width) * height * rays_per_pixel >= 512.0 * 512.0) {
     const PilotEstimate pilot = run_pilot(renderer, prepared, launch);
     launch.row_work = pilot.row_work;
     st.seconds.build_kernels += pilot.warm_up_seconds;  // the pilot's first launches compiled for the local size
   }
-  Image image = render_over_ranks(renderer, prepared.packed, launch, st);
+  Image image;
+  if (a.exact) {
+    // The exact image instead of the kernels' (app/exact_image.h); its time is the render's.
+    const auto te = Clock::now();
+    ExactImage exact = render_exact(renderer, prepared.scene, prepared.geometry, prepared.lights, exact_options);
+    st.seconds.render = since(te);
+    image = std::move(exact.image);
+    ExactStats es;
+    es.tolerance = exact.quadrature.tolerance.relative;
+    es.evaluations = exact.quadrature.evaluations;
+    es.unconverged = exact.quadrature.unconverged;
+    es.quadrature_rms_error = exact.quadrature.rms_error;
+    es.quadrature_max_error = exact.quadrature.max_error;
+    es.shadows = exact.shadows;
+    es.visibility_samples = exact.visibility_samples;
+    es.visibility_rms_error = exact.visibility_rms_error;
+    es.visibility_max_error = exact.visibility_max_error;
+    es.seconds_integrals = exact.seconds_integrals;
+    es.seconds_visibility = exact.seconds_visibility;
+    report.exact = es;
+    if (!a.quiet) std::printf("%s\n", exact.summary().c_str());
+  } else {
+    image = render_over_ranks(renderer, prepared.packed, launch, st);
+  }
   if (!writes_output()) return exit_ok;  // an MPI rank other than 0: its bands went to rank 0
 
+  if (exact_reference) {
+    const ExactImage exact =
+        render_exact(renderer, prepared.scene, prepared.geometry, prepared.lights, exact_options);
+    if (!a.quiet) std::printf("%s\n", exact.summary().c_str());
+    reference = exact.image;
+  }
   if (reference) {
     report.reference_error = compare_images(image, *reference);
     if (!a.quiet)
@@ -178,8 +252,20 @@ CLI::App* add_render_command(CLI::App& app, CommandAction& action) {
                   "render only the window X,Y,W,H of the full image (output W x H, the same pixels)");
   add_sampling_options(*sub, a->scene_options);
   sub->add_option("--stats", a->stats, "write render statistics as JSON");
-  sub->add_option("--reference", a->reference, "compare the linear image with this image (RMSE, PSNR, max)");
+  sub->add_option("--reference", a->reference,
+                  "compare the linear image with this image, or with `exact`, the exact image (RMSE, PSNR, max)");
   sub->add_flag("--oracle", a->oracle, "also render with the double-precision CPU reference and compare");
+  CLI::Option* exact = sub->add_flag(
+      "--exact", a->exact, "render the exact image: area and volume lights as exact integrals (docs/SAMPLING.md)");
+  sub->add_option("--exact-samples", a->exact_samples,
+                  "with --exact or --reference exact, and shadows: stratified samples per light of the visibility "
+                  "estimate (16384)");
+  sub->add_option("--error-target", a->error_target,
+                  "choose each area and volume light's sample count for about this image RMSE against the exact "
+                  "image (docs/SAMPLING.md \"Error targets\"; replaces the scene's counts)")
+      ->excludes(exact);
+  sub->add_option("--exact-tolerance", a->exact_tolerance,
+                  "with --exact or --reference exact: relative tolerance of the integrals (default 1e-6)");
   sub->add_option("--platform", a->platform, "OpenCL platform: index or name substring");
   sub->add_option("--device", a->device, "OpenCL device: index or name substring");
   sub->add_option("--local-size", a->local_size, "work-group size WxH (default 8x8)");
@@ -189,6 +275,7 @@ CLI::App* add_render_command(CLI::App& app, CommandAction& action) {
   add_rank_options(*sub);
   sub->callback([sub, a, &action]() {
     note_given(*sub, a->scene_options);
+    a->error_target_given = sub->count("--error-target") > 0;
     action = [a](const Invocation& inv) { return run_render(*a, inv); };
   });
   return sub;

@@ -16,22 +16,32 @@
 
 namespace phongcl {
 
-std::vector<SweepPoint> run_sweep_over_ranks(ClRenderer& r, const std::filesystem::path& file, const SweepOptions& o) {
+std::vector<SweepPoint> run_sweep_over_ranks(ClRenderer& r, const std::filesystem::path& file, const SweepOptions& o,
+                                             SweepReference* info) {
 #if PHONGCL_HAVE_MPI
-  if (!mpi_distributed()) return run_sweep(r, file, o);
+  if (!mpi_distributed()) return run_sweep(r, file, o, info);
   // Set-up on every rank: a reference image that cannot be read, or a scene that cannot be loaded, fails every rank
   // here, before any rank deals.
   Image reference;
   std::optional<PreparedScene> reference_scene;
-  if (o.reference_image)
+  SweepReference ref;
+  if (o.reference_image) {
     reference = read_image(*o.reference_image);
-  else
+    ref.description = o.reference_image->string();
+  } else if (!o.exact_reference) {
     reference_scene = prepare_scene(file, sweep_reference_overrides(o));
+    ref.description = "stratified, " + std::to_string(o.reference_samples) + " samples per light";
+  }
   settle_setup();
-  if (reference_scene) {
-    RenderStats st;
-    reference = render_over_ranks(r, reference_scene->packed, LaunchOptions{}, st);
-    reference_scene.reset();
+  if (reference_scene || o.exact_reference) {
+    if (o.exact_reference) {
+      // Rank 0 alone: the CPU integrals already use every core of its node.
+      if (writes_output()) reference = sweep_exact_reference(r, file, o, &ref);
+    } else {
+      RenderStats st;
+      reference = render_over_ranks(r, reference_scene->packed, LaunchOptions{}, st);
+      reference_scene.reset();
+    }
     int size[2] = {reference.width, reference.height};
     MPI_Bcast(size, 2, MPI_INT, 0, MPI_COMM_WORLD);
     if (!writes_output()) {
@@ -66,9 +76,13 @@ std::vector<SweepPoint> run_sweep_over_ranks(ClRenderer& r, const std::filesyste
     p.error = in.get<ImageError>();
   };
   deal_tasks(tasks);
+  // The error-target rows on rank 0 alone: each plans from its own pilot renders before rendering.
+  if (writes_output())
+    for (const double target : o.error_targets) points.push_back(sweep_target_point(r, file, o, target, reference));
+  if (info) *info = ref;
   return points;
 #else
-  return run_sweep(r, file, o);
+  return run_sweep(r, file, o, info);
 #endif
 }
 

@@ -12,6 +12,6 @@ namespace phongcl {
 // Outside MPI exactly run_sweep. Under MPI, collective: settles set-up first (mpi/mpi_session.h); rank 0 returns the
 // rows, the other ranks an empty list. median_seconds is measured on the rank that rendered the row.
 std::vector<SweepPoint> run_sweep_over_ranks(ClRenderer& renderer, const std::filesystem::path& scene_file,
-                                             const SweepOptions& options);
+                                             const SweepOptions& options, SweepReference* reference = nullptr);
 
 }  // namespace phongcl

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/error_target.h"
 #include "core/interrupt.h"
 #include "image/image_io.h"
 #include "render/prepared_scene.h"
@@ -35,16 +36,10 @@ std::vector<std::pair<Sampling, std::uint32_t>> sweep_rows(const SweepOptions& o
   return rows;
 }
 
-SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
-                       Sampling pattern, std::uint32_t n, const Image& reference) {
-  SceneOverrides ov = o.size;
-  ov.samples = n;
-  ov.has_sampling = true;
-  ov.sampling = pattern;
-  PreparedScene p = prepare_scene(file, ov);
-  SweepPoint pt;
-  pt.sampling = to_string(pattern);
-  pt.samples_requested = n;
+namespace {
+// Renders `p` o.repeat times: the median seconds, the rays and the error of the last image.
+void time_point(ClRenderer& renderer, const PreparedScene& p, const SweepOptions& o, const Image& reference,
+                SweepPoint& pt) {
   pt.point_lights = p.lights.samples.size();
   std::vector<double> secs;
   Image img;
@@ -57,24 +52,78 @@ SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& file, 
   std::sort(secs.begin(), secs.end());
   pt.median_seconds = secs[secs.size() / 2];
   pt.error = compare_images(img, reference);
+}
+}  // namespace
+
+SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
+                       Sampling pattern, std::uint32_t n, const Image& reference) {
+  SceneOverrides ov = o.size;
+  ov.samples = n;
+  ov.has_sampling = true;
+  ov.sampling = pattern;
+  PreparedScene p = prepare_scene(file, ov);
+  SweepPoint pt;
+  pt.sampling = to_string(pattern);
+  pt.samples_requested = n;
+  time_point(renderer, p, o, reference, pt);
   return pt;
 }
 
-std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o) {
+SweepPoint sweep_target_point(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
+                              double target, const Image& reference) {
+  Scene scene = prepare_scene(file, o.size).scene;
+  ErrorTargetOptions eo;
+  eo.target = target;
+  const ErrorTargetPlan plan = plan_error_target(renderer, scene, eo);
+  apply_error_target(scene, plan);
+  const PreparedScene p = prepare_scene(std::move(scene));
+  SweepPoint pt;
+  pt.sampling = "error-target";
+  pt.samples_requested = plan.lights.empty() ? 0 : plan.lights.front().chosen;
+  pt.error_target = target;
+  pt.predicted_rmse = plan.predicted_rmse;
+  pt.pilot_seconds = plan.pilot_seconds;
+  time_point(renderer, p, o, reference, pt);
+  return pt;
+}
+
+Image sweep_exact_reference(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
+                            SweepReference* info) {
+  const PreparedScene p = prepare_scene(file, o.size);
+  ExactImage exact = render_exact(renderer, p.scene, p.geometry, p.lights, o.exact);
+  if (info) {
+    info->description = "the exact image (" + exact.summary() + ")";
+    info->rms_error = exact.rms_error();
+  }
+  return std::move(exact.image);
+}
+
+std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
+                                  SweepReference* info) {
   Image reference;
+  SweepReference ref;
   if (o.reference_image) {
     reference = read_image(*o.reference_image);
+    ref.description = o.reference_image->string();
+  } else if (o.exact_reference) {
+    reference = sweep_exact_reference(renderer, file, o, &ref);
   } else {
+    ref.description = "stratified, " + std::to_string(o.reference_samples) + " samples per light";
     RenderStats st;
     LaunchOptions launch;
     launch.progress = o.progress;
     launch.progress_label = "rendering the reference (" + std::to_string(o.reference_samples) + " samples per light)";
     reference = render_with(renderer, file, sweep_reference_overrides(o), st, launch);
   }
+  if (info) *info = ref;
   std::vector<SweepPoint> points;
   for (const auto& [pattern, n] : sweep_rows(o)) {
     throw_if_interrupted();
     points.push_back(sweep_point(renderer, file, o, pattern, n, reference));
+  }
+  for (const double target : o.error_targets) {
+    throw_if_interrupted();
+    points.push_back(sweep_target_point(renderer, file, o, target, reference));
   }
   return points;
 }
@@ -82,11 +131,16 @@ std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::p
 std::string sweep_table(const std::vector<SweepPoint>& pts) {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-11s %8s %12s %10s %12s %12s %9s\n", "sampling", "samples", "point_lights",
+  std::snprintf(line, sizeof line, "%-12s %8s %12s %10s %12s %12s %9s\n", "sampling", "samples", "point_lights",
                 "median_s", "rmse", "max_abs", "psnr_dB");
   o << line;
   for (const auto& p : pts) {
-    std::snprintf(line, sizeof line, "%-11s %8u %12llu %10.4f %12.4g %12.4g %9.2f\n", p.sampling.c_str(),
+    char label[64];
+    if (p.error_target > 0)
+      std::snprintf(label, sizeof label, "target %.0e", p.error_target);
+    else
+      std::snprintf(label, sizeof label, "%s", p.sampling.c_str());
+    std::snprintf(line, sizeof line, "%-12s %8u %12llu %10.4f %12.4g %12.4g %9.2f\n", label,
                   p.samples_requested, static_cast<unsigned long long>(p.point_lights), p.median_seconds,
                   p.error.rmse, p.error.max_abs, p.error.psnr);
     o << line;
@@ -96,16 +150,20 @@ std::string sweep_table(const std::vector<SweepPoint>& pts) {
 
 std::string sweep_csv(const std::vector<SweepPoint>& pts) {
   std::ostringstream o;
-  o << "sampling,samples,point_lights,shadow_rays,median_seconds,rmse,max_abs,psnr\n";
+  o << "sampling,samples,point_lights,shadow_rays,median_seconds,rmse,max_abs,psnr,error_target,predicted_rmse,"
+       "pilot_seconds\n";
   for (const auto& p : pts)
     o << p.sampling << ',' << p.samples_requested << ',' << p.point_lights << ',' << p.shadow_rays << ','
-      << p.median_seconds << ',' << p.error.rmse << ',' << p.error.max_abs << ',' << p.error.psnr << '\n';
+      << p.median_seconds << ',' << p.error.rmse << ',' << p.error.max_abs << ',' << p.error.psnr << ','
+      << p.error_target << ',' << p.predicted_rmse << ',' << p.pilot_seconds << '\n';
   return o.str();
 }
 
-std::string sweep_json(const std::vector<SweepPoint>& pts, const std::string& scene) {
+std::string sweep_json(const std::vector<SweepPoint>& pts, const std::string& scene, const SweepReference& ref) {
   nlohmann::json j;
   j["scene"] = scene;
+  j["reference"] = {{"description", ref.description}};
+  if (ref.rms_error >= 0.0) j["reference"]["rms_error"] = ref.rms_error;
   for (const auto& p : pts)
     j["points"].push_back({{"sampling", p.sampling},
                            {"samples", p.samples_requested},
@@ -115,6 +173,12 @@ std::string sweep_json(const std::vector<SweepPoint>& pts, const std::string& sc
                            {"rmse", p.error.rmse},
                            {"max_abs", p.error.max_abs},
                            {"psnr", p.error.psnr}});
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (pts[i].error_target > 0) {
+      j["points"][i]["error_target"] = pts[i].error_target;
+      j["points"][i]["predicted_rmse"] = pts[i].predicted_rmse;
+      j["points"][i]["pilot_seconds"] = pts[i].pilot_seconds;
+    }
   return j.dump(2) + "\n";
 }
 

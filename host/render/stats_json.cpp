@@ -59,6 +59,40 @@ std::string stats_json(const StatsReport& r) {
     if (r.oracle_fraction_within) j["oracle"]["fraction_within_1e-4"] = *r.oracle_fraction_within;
     if (r.oracle_seconds) j["oracle"]["seconds"] = *r.oracle_seconds;
   }
+  if (r.error_target) {
+    const ErrorTargetPlan& e = *r.error_target;
+    nlohmann::json lights = nlohmann::json::array();
+    for (const LightCount& c : e.lights)
+      lights.push_back({{"light", c.light},
+                        {"json_path", c.json_path},
+                        {"sampling", c.sampling},
+                        {"scene_samples", c.scene_samples},
+                        {"chosen", c.chosen},
+                        {"slope", c.slope},
+                        {"predicted_rmse", c.predicted_rmse}});
+    j["error_target"] = {{"target", e.target},
+                         {"predicted_rmse", e.predicted_rmse},
+                         {"lights", lights},
+                         {"pilot",
+                          {{"width", e.pilot_width},
+                           {"height", e.pilot_height},
+                           {"renders", e.pilot_renders},
+                           {"seconds", e.pilot_seconds}}}};
+    // Against the --reference image (or the exact one): what the counts achieved.
+    if (r.reference_error) j["error_target"]["achieved_rmse"] = r.reference_error->rmse;
+  }
+  if (r.exact) {
+    const ExactStats& e = *r.exact;
+    j["exact"] = {{"tolerance", e.tolerance},
+                  {"evaluations", e.evaluations},
+                  {"unconverged", e.unconverged},
+                  {"quadrature_error", {{"rms", e.quadrature_rms_error}, {"max", e.quadrature_max_error}}},
+                  {"seconds", {{"integrals", e.seconds_integrals}, {"visibility", e.seconds_visibility}}}};
+    if (e.shadows)
+      j["exact"]["visibility"] = {{"samples", e.visibility_samples},
+                                  {"rms_error", e.visibility_rms_error},
+                                  {"max_error", e.visibility_max_error}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -173,12 +173,14 @@ TEST_F(Mpi, SweepRowsEqualOneProcess) {
     std::vector<std::string> rows;
     std::string line;
     while (std::getline(in, line)) {
-      // sampling,samples,point_lights,shadow_rays,median_seconds,rmse,max_abs,psnr: drop median_seconds
+      // sampling,samples,point_lights,shadow_rays,median_seconds,rmse,max_abs,psnr,error_target,predicted_rmse,
+      // pilot_seconds: drop the two timings
       std::vector<std::string> f;
       std::stringstream s(line);
       std::string x;
       while (std::getline(s, x, ',')) f.push_back(x);
-      if (f.size() != 8) return std::vector<std::string>{"malformed: " + line};
+      if (f.size() != 11) return std::vector<std::string>{"malformed: " + line};
+      f.erase(f.begin() + 10);
       f.erase(f.begin() + 4);
       std::string row;
       for (const auto& v : f) row += v + ",";
