@@ -61,12 +61,22 @@ class Pilot {
     return renderer_.render(p.packed, LaunchOptions{}, st);
   }
 
-  // The light's image RMSE at n samples of its own pattern (the class comment of error_target.h).
+  // The light's image RMSE at n samples of its own pattern (the class comment of error_target.h). All pixels share
+  // one point set, so one image's error is a field with few degrees of freedom and one pair's difference is a noisy
+  // measure of it: up to 256 samples, where renders are cheap, four pairs are averaged (in squares), then two, and
+  // one from 4096 samples on.
   double error(const Light& light, std::uint32_t n) {
     if (seeded(light.sampling)) {
-      const Image a = render(light, light.sampling, n, light.seed);
-      const Image b = render(light, light.sampling, n, light.seed + 0x9e3779b97f4a7ull);
-      return compare_images(a, b).rmse / std::sqrt(2.0);
+      const int pairs = n <= 256 ? 4 : n < 4096 ? 2 : 1;
+      double sum2 = 0.0;
+      for (int k = 0; k < pairs; ++k) {
+        const std::uint64_t seed = light.seed + 0x9e3779b97f4a7ull * static_cast<std::uint64_t>(2 * k);
+        const Image a = render(light, light.sampling, n, seed);
+        const Image b = render(light, light.sampling, n, seed + 0x9e3779b97f4a7ull);
+        const double e = compare_images(a, b).rmse;
+        sum2 += e * e / 2.0;
+      }
+      return std::sqrt(sum2 / pairs);
     }
     const Image a = render(light, light.sampling, n, light.seed);
     const Image ref = render(light, Sampling::stratified, std::min<std::uint32_t>(max_samples, 16 * n), light.seed);

@@ -131,8 +131,8 @@ std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::p
 std::string sweep_table(const std::vector<SweepPoint>& pts) {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-12s %8s %12s %10s %12s %12s %9s\n", "sampling", "samples", "point_lights",
-                "median_s", "rmse", "max_abs", "psnr_dB");
+  std::snprintf(line, sizeof line, "%-12s %8s %12s %13s %10s %12s %12s %9s\n", "sampling", "samples",
+                "point_lights", "shadow_rays", "median_s", "rmse", "max_abs", "psnr_dB");
   o << line;
   for (const auto& p : pts) {
     char label[64];
@@ -140,8 +140,9 @@ std::string sweep_table(const std::vector<SweepPoint>& pts) {
       std::snprintf(label, sizeof label, "target %.0e", p.error_target);
     else
       std::snprintf(label, sizeof label, "%s", p.sampling.c_str());
-    std::snprintf(line, sizeof line, "%-12s %8u %12llu %10.4f %12.4g %12.4g %9.2f\n", label,
-                  p.samples_requested, static_cast<unsigned long long>(p.point_lights), p.median_seconds,
+    std::snprintf(line, sizeof line, "%-12s %8u %12llu %13llu %10.4f %12.4g %12.4g %9.2f\n", label,
+                  p.samples_requested, static_cast<unsigned long long>(p.point_lights),
+                  static_cast<unsigned long long>(p.shadow_rays), p.median_seconds,
                   p.error.rmse, p.error.max_abs, p.error.psnr);
     o << line;
   }
