@@ -72,9 +72,7 @@ int run_sweep_command(const SweepArgs& a) {
     check_plot_tool();
     const std::filesystem::path plot(a.plot);
     if (plot.extension() != ".png") throw UsageError("--plot " + a.plot + ": expected a .png file");
-    const std::filesystem::path dir = plot.parent_path().empty() ? "." : plot.parent_path();
-    if (!std::filesystem::is_directory(dir))
-      throw UsageError("--plot " + a.plot + ": the folder " + dir.string() + " does not exist");
+    check_output_path("--plot", plot);  // as every other output: a missing or unwritable folder is bad input (3)
   }
   ClRenderer renderer(DeviceSelection{a.platform, a.device});
   SweepReference ref;

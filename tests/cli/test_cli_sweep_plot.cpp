@@ -86,7 +86,7 @@ TEST(SweepPlot, BadPathsAreRefusedBeforeRendering) {
   EXPECT_NE(r.output.find("--plot " + (dir / "sweep.jpg").string() + ": expected a .png file"), std::string::npos)
       << r.output;
   r = run("sweep " + scene + "--plot " + (dir / "nodir" / "sweep.png").string());
-  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.code, 3) << r.output;  // the same as a missing folder for -o or --csv
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
   // Refused before the sweep: no table was printed.
   EXPECT_EQ(r.output.find("sampling"), std::string::npos) << r.output;

@@ -13,7 +13,7 @@
 #include "reference/analytic_irradiance.h"
 #include "reference/exact_lights.h"
 #include "reference/reference_renderer.h"
-#include "render/prepared_scene.h"
+#include "mesh/scene_geometry.h"
 #include "scene/scene_reader.h"
 
 namespace phongcl {
@@ -244,22 +244,23 @@ void expect_exact_matches_reference(SpecularModel model) {
     s.camera.width = s.camera.height = 3;
     s.lights = {base.lights[li]};
     SCOPED_TRACE(testing::Message() << "light " << base.lights[li].json_path);
-    PreparedScene prepared = prepare_scene(s);
+    const SceneGeometry geometry = build_scene_geometry(s);
+    const ExpandedLights lights = expand_lights(s);
     ReferenceOptions exact_options;
     exact_options.exact_lights = true;
     ExactReport report;
-    const Image exact = render_reference(prepared.scene, prepared.geometry, prepared.lights, 0, exact_options, &report);
+    const Image exact = render_reference(s, geometry, lights, 0, exact_options, &report);
     EXPECT_EQ(report.unconverged, 0);
     Image sampled[2];
     for (int seed = 0; seed < 2; ++seed) {
-      Scene t = prepared.scene;
+      Scene t = s;
       t.lights[0].samples = 1u << 20;
       // Stratified, but sobol for the mesh emitter: with grid and stratified, each face's count is rounded to k_t^2
       // while every point keeps the weight A/M, a bias of about 1/k relative (docs/SAMPLING.md "Exact references")
       // that 2^20 samples would not hide.
       if (t.lights[0].sampling != Sampling::sobol) t.lights[0].sampling = Sampling::stratified;
       t.lights[0].seed = 11 + seed;
-      sampled[seed] = render_reference(t, prepared.geometry, expand_lights(t), 0);
+      sampled[seed] = render_reference(t, geometry, expand_lights(t), 0);
     }
     double diff2 = 0.0, noise2 = 0.0, peak = 0.0;
     for (std::size_t i = 0; i < exact.rgb.size(); ++i) {
@@ -320,18 +321,18 @@ double grid_slope(const Light& light) {
   floor.shading = Shading::flat;
   s.objects.push_back(floor);
   s.lights.push_back(light);
-  PreparedScene prepared = prepare_scene(s);
+  const SceneGeometry geometry = build_scene_geometry(s);
   ReferenceOptions eo;
   eo.exact_lights = true;
   eo.tolerance.relative = 1e-10;
-  const Image exact = render_reference(prepared.scene, prepared.geometry, prepared.lights, 0, eo);
+  const Image exact = render_reference(s, geometry, expand_lights(s), 0, eo);
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int points = 0;
   for (std::uint32_t n = 64; n <= 4096; n *= 4) {
-    Scene t = prepared.scene;
+    Scene t = s;
     t.lights[0].samples = n;
     t.lights[0].sampling = Sampling::grid;
-    const Image img = render_reference(t, prepared.geometry, expand_lights(t), 0);
+    const Image img = render_reference(t, geometry, expand_lights(t), 0);
     double e2 = 0.0;
     for (std::size_t i = 0; i < img.rgb.size(); ++i) e2 += std::pow(double(img.rgb[i]) - exact.rgb[i], 2);
     const double x = std::log(double(n)), y = std::log(std::sqrt(e2 / img.rgb.size()));
