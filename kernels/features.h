@@ -7,7 +7,8 @@
     !defined(PHONGCL_HAS_SPOT) || !defined(PHONGCL_HAS_DIRECTIONAL) || !defined(PHONGCL_HAS_EMITTER) || \
     !defined(PHONGCL_VERTEX_COLORS) || !defined(PHONGCL_GOURAUD) || !defined(PHONGCL_PHONG_SHADING) || \
     !defined(PHONGCL_SPECULAR) || !defined(PHONGCL_PACKETS) || !defined(PHONGCL_BVH4) || \
-    !defined(PHONGCL_ANISOTROPY) || !defined(PHONGCL_SUPERSAMPLING)
+    !defined(PHONGCL_ANISOTROPY) || !defined(PHONGCL_SUPERSAMPLING) || \
+    !defined(PHONGCL_ADAPTIVE)
 #error "phongcl: a PHONGCL_* feature define is missing (host/render/kernel_features.cpp gives them all)"
 #endif
 

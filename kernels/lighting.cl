@@ -39,121 +39,148 @@ inline lanef blinn_cosine(float3 N, float3 V, lanef lx, lanef ly, lanef lz, lane
    x = 0: log2 gives -inf, e (-inf) = -inf and exp2 gives 0, as pow does. */
 inline lanef spec_power(lanef x, lanef e) { return exp2(e * log2(x)); }
 
-/* The direct lighting at point p (shading_point.cl); *shadow_rays counts the rays traced. */
-inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* shadow_rays) {
+/* The lighting of the samples in one chunk's PCL_LANES lanes from `chunk` at point p: each lane's contribution in
+   *cr, *cg, *cb (0 in lanes that add nothing), the rays traced added to *rays (and, with PHONGCL_ADAPTIVE, the
+   lanes that add light, in front of the surface, lit by the light's cone or face and not blocked, to *lit, and the
+   specular part of the contributions, summed over lanes and channels, to *specular).
+   Returns 0, and leaves *cr, *cg, *cb unset, when no lane can add anything (every light behind the surface or
+   invalid): the caller skips the chunk. */
+inline int chunk_lighting(const SceneRefs* s, const ShadingPoint* p, __global const float* chunk, int has_specular,
+                          lanef* cr, lanef* cg, lanef* cb, uint* rays, uint* lit, float* specular) {
   const float3 P = p->P, N = p->N, Ng = p->Ng, V = p->V, origin_front = p->origin_front,
                origin_back = p->origin_back, kd = p->kd, ks = p->ks;
   const float shininess = p->shininess;
   __global const PacketNode* nodes = s->packet_nodes;
   __global const float4* tri_verts = s->tri_verts;
+  lanef kind = LF(PCL_LF_KIND);
+  lanef dx = LF(PCL_LF_PX) - P.x, dy = LF(PCL_LF_PY) - P.y, dz = LF(PCL_LF_PZ) - P.z;
+  lanef r2 = dx * dx + dy * dy + dz * dz;
+  lanef r = sqrt(r2);
+  lanef ax = LF(PCL_LF_AX), ay = LF(PCL_LF_AY), az = LF(PCL_LF_AZ);
+#if PHONGCL_HAS_DIRECTIONAL
+  lanei directional = LANE_MASK(kind == LANEF((float)PCL_LIGHT_DIRECTIONAL));
+  lanef lx = select(dx / r, -ax, directional), ly = select(dy / r, -ay, directional),
+        lz = select(dz / r, -az, directional);
+#else
+  lanef lx = dx / r, ly = dy / r, lz = dz / r;
+#endif
+  lanef k = N.x * lx + N.y * ly + N.z * lz;
+  lanei active = LANE_MASK(LF(PCL_LF_VALID) != 0.0f) & LANE_MASK(k > 0.0f);
+  if (!LANE_ANY(active)) return 0;
+  lanef scale = LANEF(1.0f);
+#if PHONGCL_HAS_SPOT
+  {
+    /* q = |u - a|^2 with u = -l (spot_factor) */
+    lanef ex = lx + ax, ey = ly + ay, ez = lz + az;
+    lanef m = LF(PCL_LF_CONE_SIGN) * (LF(PCL_LF_CONE_K) - (ex * ex + ey * ey + ez * ez));
+    scale = select(scale, spot_factor(m, LF(PCL_LF_CONE_W)), LANE_MASK(kind == LANEF((float)PCL_LIGHT_SPOT)));
+  }
+#endif
+#if PHONGCL_HAS_EMITTER
+  {
+    lanef cl = -(ax * lx + ay * ly + az * lz); /* axis . (-l) */
+    lanef ce = select(cl, fabs(cl), LANE_MASK(LF(PCL_LF_TWO_SIDED) != 0.0f));
+    scale = select(scale, ce, LANE_MASK(kind == LANEF((float)PCL_LIGHT_EMITTER)));
+  }
+#endif
+  active &= LANE_MASK(scale > 0.0f);
+  scale = select(scale, scale / r2, LANE_MASK(LF(PCL_LF_INVERSE_SQUARE) != 0.0f));
+#if PHONGCL_SHADOWS
+  if (LANE_ANY(active)) {
+    /* Each lane starts on the side of the surface its light is on; the lanes of each side form one packet with
+       one origin (packet_triangle's shared-origin form), so a chunk whose lights straddle the plane of Ng traces
+       two packets. */
+    lanei front = LANE_MASK((Ng.x * lx + Ng.y * ly + Ng.z * lz) >= 0.0f);
+    *rays += count_lanes(active);
+    lanei sides[2] = {active & front, active & ~front};
+    float3 origins[2] = {origin_front, origin_back};
+    for (int side = 0; side < 2; ++side) {
+      if (!LANE_ANY(sides[side])) continue;
+      RayPacket pk;
+      pk.o = origins[side];
+      /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or
+         the unit direction to infinity for directional lights. */
+      pk.dx = LF(PCL_LF_PX) - pk.o.x;
+      pk.dy = LF(PCL_LF_PY) - pk.o.y;
+      pk.dz = LF(PCL_LF_PZ) - pk.o.z;
+      pk.tmax = LANEF(1.0f - 1e-4f);
+#if PHONGCL_HAS_DIRECTIONAL
+      pk.dx = select(pk.dx, lx, directional);
+      pk.dy = select(pk.dy, ly, directional);
+      pk.dz = select(pk.dz, lz, directional);
+      pk.tmax = select(pk.tmax, LANEF(INFINITY), directional);
+#endif
+      pk.ix = safe_rcp(pk.dx);
+      pk.iy = safe_rcp(pk.dy);
+      pk.iz = safe_rcp(pk.dz);
+      active &= ~packet_occluded(nodes, tri_verts, &pk, sides[side]);
+    }
+  }
+#endif
+  lanef diffuse = k * scale;
+  lanef spec = LANEF(0.0f);
+#if PHONGCL_SPECULAR
+  if (has_specular) {
+#if PHONGCL_ANISOTROPY
+    if (p->anisotropic) {
+      /* docs/FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H raised to the exponent
+         of t = H.T, b = H.B (anisotropy.cl), here from the unnormalised h = l + v (the exponent's ratio does
+         not depend on the length). */
+      lanef hx, hy, hz;
+      lanef sp = blinn_cosine(N, V, lx, ly, lz, &hx, &hy, &hz);
+      const float3 T = p->T, B = p->B;
+      lanef t = T.x * hx + T.y * hy + T.z * hz, b = B.x * hx + B.y * hy + B.z * hz;
+      spec = spec_power(sp, anisotropic_exponent(t, b, shininess, p->shininess_v)) * scale;
+    } else
+#endif
+    {
+#if PHONGCL_BLINN
+      lanef hx, hy, hz;
+      lanef sp = blinn_cosine(N, V, lx, ly, lz, &hx, &hy, &hz);
+#else
+      lanef rx = 2.0f * k * N.x - lx, ry = 2.0f * k * N.y - ly, rz = 2.0f * k * N.z - lz;
+      lanef sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
+#endif
+      spec = spec_power(sp, LANEF(shininess)) * scale;
+    }
+  }
+#endif
+  lanef zero = LANEF(0.0f);
+  *cr = select(zero, LF(PCL_LF_IR) * (kd.x * diffuse + ks.x * spec), active);
+  *cg = select(zero, LF(PCL_LF_IG) * (kd.y * diffuse + ks.y * spec), active);
+  *cb = select(zero, LF(PCL_LF_IB) * (kd.z * diffuse + ks.z * spec), active);
+#if PHONGCL_ADAPTIVE
+  *lit += count_lanes(active);
+#endif
+#if PHONGCL_ADAPTIVE && PHONGCL_SPECULAR
+  *specular += lane_sum(
+      select(zero, (LF(PCL_LF_IR) * ks.x + LF(PCL_LF_IG) * ks.y + LF(PCL_LF_IB) * ks.z) * spec, active));
+#endif
+  return 1;
+}
+
+/* Materials without a specular term (a matte floor) skip spec_power(): it is most of the shading cost. */
+inline int has_specular_term(const ShadingPoint* p) { return p->ks.x != 0.0f || p->ks.y != 0.0f || p->ks.z != 0.0f; }
+
+/* The direct lighting at point p (shading_point.cl) from every sample of every light; *shadow_rays counts the rays
+   traced. */
+inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* shadow_rays) {
   __global const float* light_soa = s->light_soa;
   /* PCL_LANES-wide groups of lanes of every chunk (one group per chunk in the production variant). */
   const uint per_chunk = PCL_PACKET / PCL_LANES;
   const uint groups = s->light_chunks * per_chunk;
   lanef acc_r = LANEF(0.0f), acc_g = LANEF(0.0f), acc_b = LANEF(0.0f);
-  uint rays = 0;
-  /* Materials without a specular term (a matte floor) skip spec_power(): it is most of the shading cost. */
-  const int has_specular = ks.x != 0.0f || ks.y != 0.0f || ks.z != 0.0f;
+  uint rays = 0, lit = 0; /* lit and specular: counted only with PHONGCL_ADAPTIVE (adaptive.cl) */
+  float specular = 0.0f;
+  const int has_specular = has_specular_term(p);
   for (uint g = 0; g < groups; ++g) {
     __global const float* chunk =
         light_soa + (g / per_chunk) * (PCL_LF_COUNT * PCL_PACKET) + (g % per_chunk) * PCL_LANES;
-    lanef kind = LF(PCL_LF_KIND);
-    lanef dx = LF(PCL_LF_PX) - P.x, dy = LF(PCL_LF_PY) - P.y, dz = LF(PCL_LF_PZ) - P.z;
-    lanef r2 = dx * dx + dy * dy + dz * dz;
-    lanef r = sqrt(r2);
-    lanef ax = LF(PCL_LF_AX), ay = LF(PCL_LF_AY), az = LF(PCL_LF_AZ);
-#if PHONGCL_HAS_DIRECTIONAL
-    lanei directional = LANE_MASK(kind == LANEF((float)PCL_LIGHT_DIRECTIONAL));
-    lanef lx = select(dx / r, -ax, directional), ly = select(dy / r, -ay, directional),
-          lz = select(dz / r, -az, directional);
-#else
-    lanef lx = dx / r, ly = dy / r, lz = dz / r;
-#endif
-    lanef k = N.x * lx + N.y * ly + N.z * lz;
-    lanei active = LANE_MASK(LF(PCL_LF_VALID) != 0.0f) & LANE_MASK(k > 0.0f);
-    if (!LANE_ANY(active)) continue;
-    lanef scale = LANEF(1.0f);
-#if PHONGCL_HAS_SPOT
-    {
-      /* q = |u - a|^2 with u = -l (spot_factor) */
-      lanef ex = lx + ax, ey = ly + ay, ez = lz + az;
-      lanef m = LF(PCL_LF_CONE_SIGN) * (LF(PCL_LF_CONE_K) - (ex * ex + ey * ey + ez * ez));
-      scale = select(scale, spot_factor(m, LF(PCL_LF_CONE_W)), LANE_MASK(kind == LANEF((float)PCL_LIGHT_SPOT)));
-    }
-#endif
-#if PHONGCL_HAS_EMITTER
-    {
-      lanef cl = -(ax * lx + ay * ly + az * lz); /* axis . (-l) */
-      lanef ce = select(cl, fabs(cl), LANE_MASK(LF(PCL_LF_TWO_SIDED) != 0.0f));
-      scale = select(scale, ce, LANE_MASK(kind == LANEF((float)PCL_LIGHT_EMITTER)));
-    }
-#endif
-    active &= LANE_MASK(scale > 0.0f);
-    scale = select(scale, scale / r2, LANE_MASK(LF(PCL_LF_INVERSE_SQUARE) != 0.0f));
-#if PHONGCL_SHADOWS
-    if (LANE_ANY(active)) {
-      /* Each lane starts on the side of the surface its light is on; the lanes of each side form one packet with
-         one origin (packet_triangle's shared-origin form), so a chunk whose lights straddle the plane of Ng traces
-         two packets. */
-      lanei front = LANE_MASK((Ng.x * lx + Ng.y * ly + Ng.z * lz) >= 0.0f);
-      rays += count_lanes(active);
-      lanei sides[2] = {active & front, active & ~front};
-      float3 origins[2] = {origin_front, origin_back};
-      for (int side = 0; side < 2; ++side) {
-        if (!LANE_ANY(sides[side])) continue;
-        RayPacket pk;
-        pk.o = origins[side];
-        /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or
-           the unit direction to infinity for directional lights. */
-        pk.dx = LF(PCL_LF_PX) - pk.o.x;
-        pk.dy = LF(PCL_LF_PY) - pk.o.y;
-        pk.dz = LF(PCL_LF_PZ) - pk.o.z;
-        pk.tmax = LANEF(1.0f - 1e-4f);
-#if PHONGCL_HAS_DIRECTIONAL
-        pk.dx = select(pk.dx, lx, directional);
-        pk.dy = select(pk.dy, ly, directional);
-        pk.dz = select(pk.dz, lz, directional);
-        pk.tmax = select(pk.tmax, LANEF(INFINITY), directional);
-#endif
-        pk.ix = safe_rcp(pk.dx);
-        pk.iy = safe_rcp(pk.dy);
-        pk.iz = safe_rcp(pk.dz);
-        active &= ~packet_occluded(nodes, tri_verts, &pk, sides[side]);
-      }
-    }
-#endif
-    lanef diffuse = k * scale;
-    lanef spec = LANEF(0.0f);
-#if PHONGCL_SPECULAR
-    if (has_specular) {
-#if PHONGCL_ANISOTROPY
-      if (p->anisotropic) {
-        /* docs/FORMAT.md "Anisotropic highlights", for either specular model: Blinn's N.H raised to the exponent
-           of t = H.T, b = H.B (anisotropy.cl), here from the unnormalised h = l + v (the exponent's ratio does
-           not depend on the length). */
-        lanef hx, hy, hz;
-        lanef sp = blinn_cosine(N, V, lx, ly, lz, &hx, &hy, &hz);
-        const float3 T = p->T, B = p->B;
-        lanef t = T.x * hx + T.y * hy + T.z * hz, b = B.x * hx + B.y * hy + B.z * hz;
-        spec = spec_power(sp, anisotropic_exponent(t, b, shininess, p->shininess_v)) * scale;
-      } else
-#endif
-      {
-#if PHONGCL_BLINN
-        lanef hx, hy, hz;
-        lanef sp = blinn_cosine(N, V, lx, ly, lz, &hx, &hy, &hz);
-#else
-        lanef rx = 2.0f * k * N.x - lx, ry = 2.0f * k * N.y - ly, rz = 2.0f * k * N.z - lz;
-        lanef sp = fmax(0.0f, V.x * rx + V.y * ry + V.z * rz);
-#endif
-        spec = spec_power(sp, LANEF(shininess)) * scale;
-      }
-    }
-#endif
-    lanef zero = LANEF(0.0f);
-    acc_r += select(zero, LF(PCL_LF_IR) * (kd.x * diffuse + ks.x * spec), active);
-    acc_g += select(zero, LF(PCL_LF_IG) * (kd.y * diffuse + ks.y * spec), active);
-    acc_b += select(zero, LF(PCL_LF_IB) * (kd.z * diffuse + ks.z * spec), active);
+    lanef cr, cg, cb;
+    if (!chunk_lighting(s, p, chunk, has_specular, &cr, &cg, &cb, &rays, &lit, &specular)) continue;
+    acc_r += cr;
+    acc_g += cg;
+    acc_b += cb;
   }
   *shadow_rays += rays;
   return (float3)(lane_sum(acc_r), lane_sum(acc_g), lane_sum(acc_b));

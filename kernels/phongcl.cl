@@ -19,15 +19,45 @@
 #endif
 #include "shading_point.cl"
 #include "lighting.cl"
+#if PHONGCL_ADAPTIVE
+#include "adaptive.cl"
+#endif
 
 #define PHONGCL_LANE_BITS \
   ((int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768))
 
 /* The light loop (lighting.cl): 16 samples per packet (PHONGCL_PACKETS=1) or one at a time (the scalar variant,
    kept for kernel experiments: `phongcl bench SCENE --variants packets,scalar`). */
+#if PHONGCL_ADAPTIVE
+/* With adaptive sampling (adaptive.cl) each light stops where its error estimate is below the tolerance;
+   *samples counts the light samples visited. */
+inline float3 light_point(const SceneRefs* s, ShadingPoint p, uint* shadow_rays, uint* samples) {
+  return adaptive_lighting(s, &p, shadow_rays, samples);
+}
+#define LIGHT_COUNTS &rays, &samples
+#else
 inline float3 light_point(const SceneRefs* s, ShadingPoint p, uint* shadow_rays) {
   return direct_lighting(s, &p, shadow_rays);
 }
+#define LIGHT_COUNTS &rays
+#endif
+
+/* The scene as the light loop sees it (shading_point.cl), from the kernel arguments. */
+#if PHONGCL_ADAPTIVE
+#define SCENE_REFS {tri_verts, packet_nodes, light_soa, light_chunks, light_ranges, light_ranges_count, tolerance, \
+                    min_chunks}
+#else
+#define SCENE_REFS {tri_verts, packet_nodes, light_soa, light_chunks}
+#endif
+
+/* The extra kernel arguments of adaptive sampling, after the others (cl_renderer.cpp binds them): the light ranges,
+   their count, the tolerance, the chunks before the first test and, for shade, the samples visited per pixel. */
+#if PHONGCL_ADAPTIVE
+#define ADAPTIVE_ARGS , __global const PclLightRange *light_ranges, uint light_ranges_count, float tolerance, \
+                        uint min_chunks
+#else
+#define ADAPTIVE_ARGS
+#endif
 
 /* The camera ray of pixel (x, y) (docs/FORMAT.md "Camera"). */
 inline float3 camera_direction(PclCamera cam, uint x, uint y) {
@@ -102,11 +132,11 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
                                __global const PclObject* objects, __global const PclAnisotropy* anisotropy,
                                __global const PacketNode* packet_nodes, __global const float4* tri_verts,
                                __global const float* light_soa, uint light_chunks, __global float4* out,
-                               __global uint* shadow_counts) {
+                               __global uint* shadow_counts ADAPTIVE_ARGS) {
   uint i = get_global_id(0);
   if (i >= vertex_count) return;
   uint v = vertex_list[i];
-  SceneRefs s = {tri_verts, packet_nodes, light_soa, light_chunks};
+  SceneRefs s = SCENE_REFS;
   float4 P4 = vpos[v];
   float3 P = P4.xyz; /* w: the offset magnitude of the vertex's fan (offset.cl) */
   float3 n = vnormals[v].xyz;
@@ -118,14 +148,17 @@ __kernel void gouraud_vertices(float4 eye4, __global const uint* vertex_list, ui
 #endif
   float3 V = normalize(eye4.xyz - P);
   uint rays = 0;
+#if PHONGCL_ADAPTIVE
+  uint samples = 0; /* not reported for vertices */
+#endif
   if (!(dot(n, n) > 0.0f)) {
     out[2 * i] = (float4)(0.0f, 0.0f, 0.0f, -1.0f);
     out[2 * i + 1] = (float4)(0.0f, 0.0f, 0.0f, -1.0f);
   } else {
     float3 of = offset_ray_origin(P, n, P4.w), ob_ = offset_ray_origin(P, -n, P4.w);
     /* Vertex rays start at the vertex, offset along the (possibly negated) vertex normal. */
-    float3 front = light_point(&s, shading_point(P, n, n, V, of, of, kd, ob, anisotropy, object), &rays);
-    float3 back = light_point(&s, shading_point(P, -n, -n, V, ob_, ob_, kd, ob, anisotropy, object), &rays);
+    float3 front = light_point(&s, shading_point(P, n, n, V, of, of, kd, ob, anisotropy, object), LIGHT_COUNTS);
+    float3 back = light_point(&s, shading_point(P, -n, -n, V, ob_, ob_, kd, ob, anisotropy, object), LIGHT_COUNTS);
     out[2 * i] = (float4)(front, 0.0f);
     out[2 * i + 1] = (float4)(back, 0.0f);
   }
@@ -150,18 +183,29 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
                     __global const float4* vcolors, __global const PacketNode* packet_nodes,
                     __global const float4* tri_verts, __global const float* light_soa, uint light_chunks,
                     __global const uint* gouraud_slot, __global const float4* gouraud_light,
-                    float4 ambient, float4 background, __global float4* image, __global uint* shadow_counts) {
+                    float4 ambient, float4 background, __global float4* image, __global uint* shadow_counts
+                    ADAPTIVE_ARGS
+#if PHONGCL_ADAPTIVE
+                    , __global uint* sample_counts
+#endif
+                    ) {
   uint x = get_global_id(0), y = get_global_id(1) + row0;
   if (x >= cam.width || y >= cam.height) return;
   uint pixel = (y - row0) * cam.width + x; /* hits, image and counts hold one band */
   __global const PclHit* h = &hits[pixel];
   uint rays = 0;
+#if PHONGCL_ADAPTIVE
+  uint samples = 0;
+#endif
   if (h->position[3] == 0.0f) {
     store_pixel(cam, image, pixel, background.xyz);
     shadow_counts[pixel] = 0;
+#if PHONGCL_ADAPTIVE
+    sample_counts[pixel] = 0;
+#endif
     return;
   }
-  SceneRefs s = {tri_verts, packet_nodes, light_soa, light_chunks};
+  SceneRefs s = SCENE_REFS;
   float3 P = vload3(0, h->position);
   float3 N = vload3(0, h->normal);
   float4 Ng4 = vload4(0, h->geometric);
@@ -200,7 +244,7 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
 #endif
         float3 o = offset_ray_origin(Pv, Ng, Pv4.w);
         Lk = light_point(&s, shading_point(Pv, Ng, Ng, normalize(eye - Pv), o, o, kdv, ob, anisotropy, object),
-                         &rays);
+                         LIGHT_COUNTS);
       }
       c += bw[k] * Lk;
     }
@@ -209,12 +253,15 @@ __kernel void shade(PclCamera cam, uint row0, __global const PclHit* hits, __glo
   {
     float3 V = normalize(eye - P);
     float3 of = offset_ray_origin(P, Ng, Ng4.w), obk = offset_ray_origin(P, -Ng, Ng4.w);
-    c = light_point(&s, shading_point(P, N, Ng, V, of, obk, kd, ob, anisotropy, object), &rays);
+    c = light_point(&s, shading_point(P, N, Ng, V, of, obk, kd, ob, anisotropy, object), LIGHT_COUNTS);
   }
   c += ka * ambient.xyz;
   /* No pixel is ever NaN or infinite: a non-finite value (overflowing input) is flagged by the host count. */
   store_pixel(cam, image, pixel, c);
   shadow_counts[pixel] = rays;
+#if PHONGCL_ADAPTIVE
+  sample_counts[pixel] = samples;
+#endif
 }
 
 /* Device-side check of the shared struct layout: writes sizeof and field offsets (compared with the host's). */

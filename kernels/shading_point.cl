@@ -1,12 +1,21 @@
 /* What the light loop reads (lighting.cl): the scene's buffers, and the point being lit. */
 
 /* The scene as the light loop sees it: the shadow rays' BVH (PacketNode: 4-wide or binary, traverse_packet.cl),
-   the triangles, and the light samples in chunks of PCL_PACKET. */
+   the triangles, and the light samples in chunks of PCL_PACKET (with PHONGCL_ADAPTIVE, also each light's range of
+   chunks). */
 typedef struct {
   __global const float4* tri_verts;
   __global const PacketNode* packet_nodes;
   __global const float* light_soa;
   uint light_chunks;
+#if PHONGCL_ADAPTIVE
+  /* adaptive.cl: the chunk range of each light, the tolerance and the chunks every light visits before its first
+     test (docs/SAMPLING.md "Adaptive sampling") */
+  __global const PclLightRange* light_ranges;
+  uint light_ranges_count;
+  float tolerance;
+  uint min_chunks;
+#endif
 } SceneRefs;
 
 /* A point being lit (docs/FORMAT.md "Shading"), world space: P, the unit shading normal N and the unit geometric

@@ -138,6 +138,22 @@ void check_crop(const CropWindow& c, int w, int h) {
                      std::to_string(h) + " image");
 }
 
+double parse_tolerance(const std::string& s, const std::string& option) {
+  const auto fail = [&](const std::string& why) {
+    throw UsageError(
+        option + " " + s + ": " + why +
+        " (the largest estimated error a light may stop at, in linear radiance, e.g. 1e-3; 0: never stop)");
+  };
+  if (s.empty()) fail("expected a number");
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (*end || end == s.c_str()) fail("expected a number");
+  if (!std::isfinite(v) || errno == ERANGE) fail("expected a finite number");
+  if (v < 0.0) fail("expected a tolerance >= 0");
+  return v;
+}
+
 std::vector<std::string> split_list(const std::string& text, const std::string& option) {
   std::vector<std::string> out;
   std::stringstream in(text);

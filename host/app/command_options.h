@@ -47,6 +47,10 @@ CropWindow parse_crop(const std::string& text);
 // Checks the window against the full image size.
 void check_crop(const CropWindow& crop, int image_width, int image_height);
 
+// `--adaptive TOL` (render, and each item of sweep's list): a finite number >= 0, the tolerance of adaptive light
+// sampling (docs/SAMPLING.md "Adaptive sampling").
+double parse_tolerance(const std::string& text, const std::string& option = "--adaptive");
+
 // "a,b,c" into items, each parsed by `one`; UsageError on an empty list.
 std::vector<std::string> split_list(const std::string& text, const std::string& option);
 std::uint32_t parse_count(const std::string& text, const std::string& option, long long lo, long long hi);

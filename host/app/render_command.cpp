@@ -20,6 +20,7 @@
 #include "mpi/mpi_session.h"
 #include "mpi/rank_options.h"
 #include "reference/reference_renderer.h"
+#include "render/adaptive_lights.h"
 #include "render/prepared_scene.h"
 #include "render/stats_json.h"
 #include "scene/scene_reader.h"
@@ -33,9 +34,9 @@ double since(Clock::time_point t0) {
 }
 
 struct RenderArgs {
-  std::string scene, output, stats, reference, platform, device, kernel_dir, local_size = "8x8";
+  std::string scene, output, stats, reference, platform, device, kernel_dir, local_size = "8x8", adaptive;
   SceneOptions scene_options;
-  bool quiet = false, oracle = false, progress = false;
+  bool quiet = false, oracle = false, progress = false, adaptive_given = false;
 };
 
 // The pixels of `image` in the window (x, y, w, h).
@@ -58,6 +59,8 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   const SceneOverrides ov = scene_overrides(a.scene_options);
   std::optional<CropWindow> crop;
   if (!a.scene_options.crop.empty()) crop = parse_crop(a.scene_options.crop);
+  std::optional<AdaptiveOptions> adaptive;
+  if (a.adaptive_given) adaptive = AdaptiveOptions{parse_tolerance(a.adaptive)};
 
   // Nothing is loaded before every output can be written: its folder exists and is writable, OIIO has a writer
   // for the image's extension.
@@ -86,6 +89,8 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   if ((a.scene_options.samples_given || !a.scene_options.sampling.empty()) && !has_sampled_lights(scene))
     warn(std::string(a.scene_options.samples_given ? "--samples" : "--sampling") + " does nothing: " + a.scene +
          " has no area or volume light (only those are sampled)");
+  if (adaptive && !has_sampled_lights(scene))
+    warn("--adaptive does nothing: " + a.scene + " has no area or volume light (only those are sampled)");
   if (reference && (reference->width != width || reference->height != height))
     throw InputError("--reference " + a.reference + ": " + std::to_string(reference->width) + "x" +
                      std::to_string(reference->height) + ", but the render is " + std::to_string(width) + "x" +
@@ -100,6 +105,7 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   PreparedScene prepared = prepare_scene(std::move(scene));
   prepared.seconds.load += read_seconds;
   for (const std::string& w : prepared.geometry.warnings) warn(w);
+  if (adaptive) make_adaptive(prepared.packed, prepared.lights, *adaptive);
 
   StatsReport report;
   report.command = inv.command_line;
@@ -177,6 +183,10 @@ CLI::App* add_render_command(CLI::App& app, CommandAction& action) {
   sub->add_option("--crop", a->scene_options.crop,
                   "render only the window X,Y,W,H of the full image (output W x H, the same pixels)");
   add_sampling_options(*sub, a->scene_options);
+  sub->add_option("--adaptive", a->adaptive,
+                  "adaptive light sampling: each light stops where its estimated error is below TOL (>= 0; "
+                  "docs/SAMPLING.md)")
+      ->type_name("TOL");
   sub->add_option("--stats", a->stats, "write render statistics as JSON");
   sub->add_option("--reference", a->reference, "compare the linear image with this image (RMSE, PSNR, max)");
   sub->add_flag("--oracle", a->oracle, "also render with the double-precision CPU reference and compare");
@@ -189,6 +199,7 @@ CLI::App* add_render_command(CLI::App& app, CommandAction& action) {
   add_rank_options(*sub);
   sub->callback([sub, a, &action]() {
     note_given(*sub, a->scene_options);
+    a->adaptive_given = sub->count("--adaptive") > 0;
     action = [a](const Invocation& inv) { return run_render(*a, inv); };
   });
   return sub;

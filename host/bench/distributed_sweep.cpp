@@ -3,6 +3,7 @@
 
 #include <optional>
 
+#include "core/error.h"
 #include "image/image_io.h"
 #include "mpi/distributed_render.h"
 #include "mpi/mpi_session.h"
@@ -19,6 +20,7 @@ namespace phongcl {
 std::vector<SweepPoint> run_sweep_over_ranks(ClRenderer& r, const std::filesystem::path& file, const SweepOptions& o) {
 #if PHONGCL_HAVE_MPI
   if (!mpi_distributed()) return run_sweep(r, file, o);
+  if (!o.adaptive.empty()) throw UsageError("sweep --adaptive: not supported over MPI ranks (run it in one process)");
   // Set-up on every rank: a reference image that cannot be read, or a scene that cannot be loaded, fails every rank
   // here, before any rank deals.
   Image reference;

@@ -21,6 +21,9 @@ struct SweepPoint {
   std::uint64_t point_lights = 0, shadow_rays = 0;
   double median_seconds = 0;
   ImageError error;
+  // An adaptive row (sampling "adaptive", the scene's own samples): its tolerance, and in samples_requested the mean
+  // samples per pixel per light it visited (rounded). -1 for the fixed-count rows.
+  double tolerance = -1;
 };
 
 struct SweepOptions {
@@ -31,6 +34,7 @@ struct SweepOptions {
   int repeat = 3;
   SceneOverrides size;                     // width/height overrides
   bool progress = false;                   // a progress line while the reference renders (a terminal only)
+  std::vector<double> adaptive;            // tolerances of adaptive rows (render --adaptive), after the others
 };
 
 std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::path& scene_file,
@@ -41,6 +45,9 @@ SceneOverrides sweep_reference_overrides(const SweepOptions& options);
 std::vector<std::pair<Sampling, std::uint32_t>> sweep_rows(const SweepOptions& options);
 SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& scene_file, const SweepOptions& options,
                        Sampling pattern, std::uint32_t samples, const Image& reference);
+// One adaptive row: the scene with its own samples and patterns, rendered with --adaptive `tolerance`.
+SweepPoint sweep_adaptive_point(ClRenderer& renderer, const std::filesystem::path& scene_file,
+                                const SweepOptions& options, double tolerance, const Image& reference);
 std::string sweep_table(const std::vector<SweepPoint>& points);
 std::string sweep_csv(const std::vector<SweepPoint>& points);
 std::string sweep_json(const std::vector<SweepPoint>& points, const std::string& scene);

@@ -19,11 +19,12 @@ namespace phongcl {
 namespace {
 
 struct SweepArgs {
-  std::string scene, samples = "4,16,64,256", sampling = "stratified", reference, json, csv, plot, platform, device;
+  std::string scene, samples = "4,16,64,256", sampling = "stratified", reference, json, csv, plot, platform, device,
+      adaptive;
   SceneOptions scene_options;
   int repeat = 3;
   long long reference_samples = 4096;
-  bool quiet = false;
+  bool quiet = false, adaptive_given = false;
 };
 
 int run_sweep_command(const SweepArgs& a) {
@@ -31,6 +32,8 @@ int run_sweep_command(const SweepArgs& a) {
   for (const std::string& s : split_list(a.samples, "--samples"))
     o.samples.push_back(parse_count(s, "--samples", 1, 16777216));
   for (const std::string& s : split_list(a.sampling, "--sampling")) o.patterns.push_back(parse_sampling(s));
+  if (a.adaptive_given)
+    for (const std::string& s : split_list(a.adaptive, "--adaptive")) o.adaptive.push_back(parse_tolerance(s));
   check_range("--reference-samples", a.reference_samples, 1, 16777216);
   check_range("--repeat", a.repeat, 1, 1000000);
   o.reference_samples = static_cast<std::uint32_t>(a.reference_samples);
@@ -84,6 +87,8 @@ CLI::App* add_sweep_command(CLI::App& app, CommandAction& action) {
   sub->add_option("--reference", a->reference, "reference image (default: a render with --reference-samples)");
   sub->add_option("--reference-samples", a->reference_samples, "samples per light of the reference (4096)");
   sub->add_option("--repeat", a->repeat, "repetitions per point (default 3)");
+  sub->add_option("--adaptive", a->adaptive,
+                  "comma list of tolerances: rows of render --adaptive TOL with the scene's own samples");
   add_size_options(*sub, a->scene_options);
   sub->add_option("--json", a->json, "write the table as JSON");
   sub->add_option("--csv", a->csv, "write the table as CSV");
@@ -95,6 +100,7 @@ CLI::App* add_sweep_command(CLI::App& app, CommandAction& action) {
   sub->callback([sub, a, &action]() {
     note_given(*sub, a->scene_options);
     a->scene_options.samples_given = false;  // sweep's --samples is its list, not the override
+    a->adaptive_given = sub->count("--adaptive") > 0;
     action = [a](const Invocation&) { return run_sweep_command(*a); };
   });
   return sub;

@@ -209,7 +209,7 @@ cl::Kernel bind(const cl::Program& program, const char* name, const Args&... arg
 // The scene's device buffers: only what the kernel variant reads gets data (the rest a one-element placeholder).
 struct DeviceScene {
   cl::Buffer nodes, packet_nodes, tri_verts, tris, objects, anisotropy, positions, normals, colors, light_soa,
-      gouraud_slot, gouraud_light;
+      gouraud_slot, gouraud_light, light_ranges;
   cl_uint light_chunks = 0;
   cl_float4 ambient{}, background{};
 
@@ -227,6 +227,7 @@ struct DeviceScene {
         gouraud_slot(make_buffer(ctx, s.gouraud_slot)),
         gouraud_light(ctx, CL_MEM_READ_WRITE,
                       sizeof(cl_float4) * std::max<std::size_t>(1, 2 * s.gouraud_vertices.size())),
+        light_ranges(make_buffer(ctx, s.light_ranges)),
         light_chunks(static_cast<cl_uint>(s.light_chunks)),
         ambient{{s.ambient.x, s.ambient.y, s.ambient.z, 0.0f}},
         background{{s.background.x, s.background.y, s.background.z, 0.0f}} {}
@@ -236,7 +237,7 @@ struct DeviceScene {
 // memory stays O(band) even at 16384 x 16384 (80 bytes of hit record per pixel would be 21 GB there).
 struct BandBuffers {
   std::size_t rows = 0, pixels = 0;
-  cl::Buffer hits, image, rays;
+  cl::Buffer hits, image, rays, samples;  // samples: light samples visited per pixel (adaptive sampling only)
   BandBuffers(const cl::Context& ctx, const PackedScene& s, const LaunchOptions& opt) {
     rows = round_up(std::max<std::size_t>(1, opt.band_rows), opt.local_y);
     pixels = s.camera.width * std::min(rows, round_up(s.camera.height, opt.local_y));
@@ -245,12 +246,22 @@ struct BandBuffers {
     image = cl::Buffer(ctx, s.features.supersampling ? CL_MEM_READ_WRITE : CL_MEM_WRITE_ONLY,
                        sizeof(cl_float4) * pixels);
     rays = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * pixels);
+    samples = cl::Buffer(ctx, CL_MEM_WRITE_ONLY, sizeof(cl_uint) * (s.features.adaptive ? pixels : 1));
   }
 };
 
 template <class T>
 std::size_t buffer_bytes(const std::vector<T>& v) {
   return sizeof(T) * std::max<std::size_t>(1, v.size());  // make_buffer's one-element placeholder
+}
+
+// The trailing arguments of the kernels with PHONGCL_ADAPTIVE (kernels/phongcl.cl ADAPTIVE_ARGS): the light ranges,
+// their count, the tolerance and the chunks before the first test, from argument `first` on.
+void bind_adaptive(cl::Kernel& k, cl_uint first, const PackedScene& s, const DeviceScene& d) {
+  set_arg(k, first, d.light_ranges);
+  set_arg(k, first + 1, static_cast<cl_uint>(s.light_ranges.size()));
+  set_arg(k, first + 2, static_cast<cl_float>(s.adaptive_tolerance));
+  set_arg(k, first + 3, static_cast<cl_uint>(s.adaptive_min_chunks));
 }
 
 // Stage: gouraud vertex lighting, once per render (nothing without gouraud objects). Returns its shadow rays.
@@ -266,6 +277,7 @@ std::uint64_t gouraud_stage(const cl::Context& ctx, cl::CommandQueue& q, const c
   cl::Kernel k = bind(prog, "gouraud_vertices", eye4, list, static_cast<cl_uint>(ng), d.positions, d.normals,
                       d.colors, object, d.objects, d.anisotropy, d.packet_nodes, d.tri_verts, d.light_soa,
                       d.light_chunks, d.gouraud_light, rays);
+  if (s.features.adaptive) bind_adaptive(k, 15, s, d);
   const std::size_t local = 64;
   q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(std::max<std::size_t>(ng, 1), local)),
                          cl::NDRange(local));
@@ -312,6 +324,10 @@ cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const Packed
                       d.positions, d.normals, d.colors, d.packet_nodes, d.tri_verts, d.light_soa, d.light_chunks,
                       d.gouraud_slot, d.gouraud_light, d.ambient, d.background, band.image,
                       band.rays);
+  if (s.features.adaptive) {
+    bind_adaptive(k, 19, s, d);
+    set_arg(k, 23, band.samples);
+  }
   return launch_band(q, k, s, rows, opt);
 }
 
@@ -324,10 +340,11 @@ DeviceMemory device_memory(const PackedScene& s, const LaunchOptions& opt) {
                   buffer_bytes(s.tri_verts) + buffer_bytes(s.triangles) + buffer_bytes(s.objects) +
                   buffer_bytes(s.anisotropy) + buffer_bytes(s.positions) + buffer_bytes(s.normals) +
                   buffer_bytes(s.colors) + buffer_bytes(s.light_soa) + buffer_bytes(s.gouraud_slot) +
+                  buffer_bytes(s.light_ranges) +
                   sizeof(cl_float4) * std::max<std::size_t>(1, 2 * s.gouraud_vertices.size());
   const std::size_t rows = round_up(std::max<std::size_t>(1, opt.band_rows), opt.local_y);
   const std::size_t pixels = s.camera.width * std::min(rows, round_up(s.camera.height, opt.local_y));
-  m.band_bytes = pixels * (sizeof(PclHit) + sizeof(cl_float4) + sizeof(cl_uint));
+  m.band_bytes = pixels * (sizeof(PclHit) + sizeof(cl_float4) + sizeof(cl_uint) * (s.features.adaptive ? 2 : 1));
   return m;
 }
 
@@ -338,9 +355,10 @@ struct BandSession {
   DeviceScene device;
   BandBuffers band;
   std::vector<cl_float4> pixels;
-  std::vector<cl_uint> rays;
+  std::vector<cl_uint> rays, samples;
   BandSession(const cl::Context& ctx, const PackedScene& s, const LaunchOptions& opt)
-      : scene(s), options(opt), device(ctx, s), band(ctx, s, opt), pixels(band.pixels), rays(band.pixels) {}
+      : scene(s), options(opt), device(ctx, s), band(ctx, s, opt), pixels(band.pixels), rays(band.pixels),
+        samples(s.features.adaptive ? band.pixels : 0) {}
 };
 
 ClRenderer::~ClRenderer() = default;  // here, where BandSession is complete
@@ -412,6 +430,15 @@ BandCounts ClRenderer::render_band(std::size_t row0, std::size_t rows, float* rg
         if (row < stats.row_shadow_rays.size()) stats.row_shadow_rays[row] += row_rays;
         counts.shadow_rays += row_rays;
       }
+      if (s.features.adaptive) {
+        // Adaptive sampling: the light samples each pixel visited, and the pixels that ran the light loop.
+        q.enqueueReadBuffer(b.band.samples, CL_TRUE, 0, sizeof(cl_uint) * n, b.samples.data());
+        for (std::size_t r = 0; r < rows; ++r)
+          for (std::size_t x = x0; x < x0 + CW; ++x) {
+            counts.samples_visited += b.samples[r * W + x];
+            counts.lit_pixels += b.samples[r * W + x] > 0 ? 1 : 0;
+          }
+      }
       stats.stage_seconds_primary.push_back(event_seconds(ep));
       stats.stage_seconds_shade.push_back(event_seconds(es));
     }
@@ -462,6 +489,8 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
     const BandCounts c = render_band(row0, rows, &out.rgb[(row0 - y0) * CW * 3], stats);
     shadow_rays += c.shadow_rays;
     nonfinite += c.nonfinite_pixels;
+    stats.adaptive.samples_visited += c.samples_visited;
+    stats.adaptive.lit_pixels += c.lit_pixels;
     const double primary = static_cast<double>(CW) * static_cast<double>(row0 + rows - y0) * subsamples;
     progress.update(row0 + rows, primary + static_cast<double>(shadow_rays), seconds_since(t_render));
   }
@@ -470,6 +499,16 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
   stats.shadow_rays = shadow_rays;
   stats.primary_rays = static_cast<std::uint64_t>(CW * CH) * subsamples;
   stats.nonfinite_pixels = nonfinite;
+  if (s.features.adaptive) {
+    stats.adaptive.on = true;
+    stats.adaptive.tolerance = s.adaptive_tolerance;
+    stats.adaptive.min_chunks = s.adaptive_min_chunks;
+    stats.adaptive.full_samples_per_pixel = 0;
+    for (const PclLightRange& r : s.light_ranges) {
+      stats.adaptive.full_samples_per_pixel += r.samples;
+      stats.adaptive.lights += r.exact ? r.samples : 1;
+    }
+  }
   return out;
 }
 

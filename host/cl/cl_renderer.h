@@ -61,6 +61,7 @@ struct PacketTrace {
 // What one band of render_band added to the render's counts.
 struct BandCounts {
   std::uint64_t shadow_rays = 0, nonfinite_pixels = 0;
+  std::uint64_t samples_visited = 0, lit_pixels = 0;  // adaptive sampling only (RenderStats::adaptive)
 };
 
 class ClRenderer {

@@ -45,6 +45,8 @@ Image render_over_ranks(ClRenderer& r, const PackedScene& s, const LaunchOptions
   if (!mpi_distributed()) return r.render(s, options, stats);
   if (options.window_width > 0)
     throw UsageError("--crop: not supported over MPI ranks (render the window in one process)");
+  if (s.features.adaptive)
+    throw UsageError("--adaptive: not supported over MPI ranks (render in one process)");
   settle_setup();
   const auto t_render = Clock::now();
   const std::size_t W = s.camera.width, H = s.camera.height;

@@ -11,7 +11,8 @@ std::vector<std::string> KernelFeatures::defines() const {
           d("PHONGCL_VERTEX_COLORS", vertex_colors),     d("PHONGCL_GOURAUD", gouraud),
           d("PHONGCL_PHONG_SHADING", phong_shading),     d("PHONGCL_SPECULAR", specular),
           d("PHONGCL_PACKETS", packets),         d("PHONGCL_BVH4", bvh4),
-          d("PHONGCL_ANISOTROPY", anisotropy),   d("PHONGCL_SUPERSAMPLING", supersampling)};
+          d("PHONGCL_ANISOTROPY", anisotropy),   d("PHONGCL_SUPERSAMPLING", supersampling),
+          d("PHONGCL_ADAPTIVE", adaptive)};
 }
 
 std::string KernelFeatures::build_options() const {

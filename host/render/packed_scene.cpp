@@ -67,6 +67,24 @@ std::vector<std::uint32_t> packet_order(const ExpandedLights& lights) {
   return order;
 }
 
+void store_light_lane(std::vector<float>& soa, std::size_t slot, const PclLight& l) {
+  PHONGCL_CHECK((slot / PCL_PACKET + 1) * PCL_LF_COUNT * PCL_PACKET <= soa.size(), "store_light_lane: no such chunk");
+  float* chunk = &soa[(slot / PCL_PACKET) * PCL_LF_COUNT * PCL_PACKET];
+  auto set = [&](int field, float v) { chunk[field * PCL_PACKET + slot % PCL_PACKET] = v; };
+  for (int k = 0; k < 3; ++k) {
+    set(PCL_LF_PX + k, l.position[k]);
+    set(PCL_LF_IR + k, l.intensity[k]);
+    set(PCL_LF_AX + k, l.axis[k]);
+  }
+  set(PCL_LF_CONE_K, l.cone_k);
+  set(PCL_LF_CONE_W, l.cone_w);
+  set(PCL_LF_CONE_SIGN, (l.flags & PCL_LIGHT_FLAG_WIDE_CONE) ? -1.0f : 1.0f);
+  set(PCL_LF_KIND, static_cast<float>(l.kind));
+  set(PCL_LF_INVERSE_SQUARE, (l.flags & PCL_LIGHT_FLAG_INVERSE_SQUARE) ? 1.0f : 0.0f);
+  set(PCL_LF_TWO_SIDED, (l.flags & PCL_LIGHT_FLAG_TWO_SIDED) ? 1.0f : 0.0f);
+  set(PCL_LF_VALID, 1.0f);
+}
+
 PclCamera pack_camera(const Camera& c, const glm::dvec3& origin) {
   const glm::dvec3 f = glm::normalize(c.target - c.eye);
   const glm::dvec3 r = glm::normalize(glm::cross(f, c.up));
@@ -209,23 +227,7 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& g, const Expande
   }
   p.light_chunks = static_cast<std::uint32_t>((p.lights.size() + PCL_PACKET - 1) / PCL_PACKET);
   p.light_soa.assign(static_cast<std::size_t>(p.light_chunks) * PCL_LF_COUNT * PCL_PACKET, 0.0f);
-  for (std::size_t i = 0; i < p.lights.size(); ++i) {
-    const PclLight& l = p.lights[i];
-    float* chunk = &p.light_soa[(i / PCL_PACKET) * PCL_LF_COUNT * PCL_PACKET];
-    auto set = [&](int field, float v) { chunk[field * PCL_PACKET + i % PCL_PACKET] = v; };
-    for (int k = 0; k < 3; ++k) {
-      set(PCL_LF_PX + k, l.position[k]);
-      set(PCL_LF_IR + k, l.intensity[k]);
-      set(PCL_LF_AX + k, l.axis[k]);
-    }
-    set(PCL_LF_CONE_K, l.cone_k);
-    set(PCL_LF_CONE_W, l.cone_w);
-    set(PCL_LF_CONE_SIGN, (l.flags & PCL_LIGHT_FLAG_WIDE_CONE) ? -1.0f : 1.0f);
-    set(PCL_LF_KIND, static_cast<float>(l.kind));
-    set(PCL_LF_INVERSE_SQUARE, (l.flags & PCL_LIGHT_FLAG_INVERSE_SQUARE) ? 1.0f : 0.0f);
-    set(PCL_LF_TWO_SIDED, (l.flags & PCL_LIGHT_FLAG_TWO_SIDED) ? 1.0f : 0.0f);
-    set(PCL_LF_VALID, 1.0f);
-  }
+  for (std::size_t i = 0; i < p.lights.size(); ++i) store_light_lane(p.light_soa, i, p.lights[i]);
   p.ambient = to_vec4(scene.render.ambient);
   p.background = to_vec4(scene.render.background);
   return p;

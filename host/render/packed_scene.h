@@ -35,6 +35,11 @@ struct PackedScene {
   std::vector<PclLight> lights;
   std::vector<float> light_soa;  // the same, PCL_LF_* chunks of 16 (packet kernels)
   std::uint32_t light_chunks = 0;
+  // With features.adaptive (render/adaptive_lights.h): light_soa repacked, each light's chunks in a spread order,
+  // their ranges, the tolerance and the chunks before a light's first test. Empty and unused otherwise.
+  std::vector<PclLightRange> light_ranges;
+  float adaptive_tolerance = 0.0f;
+  std::uint32_t adaptive_min_chunks = 0;
   std::vector<std::uint32_t> gouraud_vertices;      // render vertices of gouraud objects
   std::vector<std::uint32_t> gouraud_vertex_object; // their object
   std::vector<std::uint32_t> gouraud_slot;          // per render vertex: index into gouraud_vertices (or ~0u)
@@ -49,6 +54,10 @@ PackedScene pack_scene(const Scene& scene, const SceneGeometry& geometry, const 
 
 // The order the kernels get light samples in: each light's samples grouped, in Morton order of position.
 std::vector<std::uint32_t> packet_order(const ExpandedLights& lights);
+
+// Writes light sample l into lane `slot` % 16 of chunk `slot` / 16 of a PCL_LF_* structure-of-arrays buffer (the
+// chunk must exist; its other lanes are left as they are).
+void store_light_lane(std::vector<float>& soa, std::size_t slot, const PclLight& l);
 
 // The camera-relative float triangles the kernels trace, in original order (the BVH builder's input).
 std::vector<std::array<glm::vec3, 3>> float_triangles(const SceneGeometry& geometry, const glm::dvec3& origin);

@@ -16,6 +16,17 @@ struct RankStats {
   std::uint64_t bands = 0, primary_rays = 0, shadow_rays = 0;  // shadow rays of its bands
 };
 
+// What adaptive light sampling did (docs/SAMPLING.md "Adaptive sampling"), counted over the pixels of the shade
+// stage that ran the light loop (lit_pixels; the gouraud vertex stage is not counted).
+struct AdaptiveStats {
+  bool on = false;
+  double tolerance = 0;
+  std::uint32_t min_chunks = 0;
+  std::uint64_t lights = 0;                  // lights with samples (each single-sample light one)
+  std::uint64_t full_samples_per_pixel = 0;  // the samples of every light: what a pixel visits without stopping
+  std::uint64_t samples_visited = 0, lit_pixels = 0;
+};
+
 struct RenderStats {
   std::string device, platform, platform_version;
   std::vector<std::string> defines;  // the kernel specialisation, "PHONGCL_X=v"
@@ -29,6 +40,7 @@ struct RenderStats {
   std::vector<RankStats> ranks;
   double imbalance = 0, gather_seconds = 0;
   std::vector<std::uint64_t> row_shadow_rays;  // shadow rays of each rendered row (the pilot's work estimate)
+  AdaptiveStats adaptive;
 };
 
 }  // namespace phongcl

@@ -53,6 +53,24 @@ std::string stats_json(const StatsReport& r) {
     j["imbalance"] = s.imbalance;
     j["seconds"]["gather"] = s.gather_seconds;
   }
+  if (s.adaptive.on) {
+    // Adaptive light sampling (docs/SAMPLING.md "Adaptive sampling"): what the shade stage's lit pixels visited.
+    const AdaptiveStats& a = s.adaptive;
+    const double pixels = static_cast<double>(a.lit_pixels);
+    const double per_pixel = pixels > 0 ? static_cast<double>(a.samples_visited) / pixels : 0.0;
+    const double per_light = a.lights > 0 ? per_pixel / static_cast<double>(a.lights) : 0.0;
+    const double fraction =
+        a.full_samples_per_pixel > 0 ? per_pixel / static_cast<double>(a.full_samples_per_pixel) : 0.0;
+    j["adaptive"] = {{"tolerance", a.tolerance},
+                     {"min_chunks", a.min_chunks},
+                     {"lights", a.lights},
+                     {"lit_pixels", a.lit_pixels},
+                     {"samples_visited", a.samples_visited},
+                     {"full_samples_per_pixel", a.full_samples_per_pixel},
+                     {"mean_samples_per_pixel", per_pixel},
+                     {"mean_samples_per_pixel_per_light", per_light},
+                     {"fraction_of_full", fraction}};
+  }
   if (r.reference_error) j["reference"] = error_json(*r.reference_error);
   if (r.oracle_error) {
     j["oracle"] = error_json(*r.oracle_error);

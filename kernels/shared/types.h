@@ -102,6 +102,15 @@ typedef struct {
 #define PCL_LF_COUNT 16
 #define PCL_PACKET 16
 
+/* With PHONGCL_ADAPTIVE (docs/SAMPLING.md "Adaptive sampling"): the chunks of one light, or of every single-sample
+   light together, in the order the light loop visits them (host/render/adaptive_lights.cpp). */
+typedef struct {
+  pcl_uint first;   /* first chunk */
+  pcl_uint chunks;  /* number of chunks */
+  pcl_uint samples; /* valid lanes in them: the light's M */
+  pcl_uint exact;   /* 1: always every chunk (the single-sample lights), 0: may stop early */
+} PclLightRange;    /* 16 bytes */
+
 /* The camera of docs/FORMAT.md "Camera", precomputed on the host. Kernels work in camera-relative coordinates
    (docs/ROBUSTNESS.md): every position they get is world position - eye, rounded to float after the subtraction,
    so the eye is (0, 0, 0) in renders. */
