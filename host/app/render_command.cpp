@@ -22,6 +22,7 @@
 #include "mpi/mpi_session.h"
 #include "mpi/rank_options.h"
 #include "reference/reference_renderer.h"
+#include "render/adaptive_lights.h"
 #include "render/prepared_scene.h"
 #include "render/stats_json.h"
 #include "scene/scene_reader.h"
@@ -35,9 +36,9 @@ double since(Clock::time_point t0) {
 }
 
 struct RenderArgs {
-  std::string scene, output, stats, reference, platform, device, kernel_dir, local_size = "8x8";
+  std::string scene, output, stats, reference, platform, device, kernel_dir, local_size = "8x8", adaptive;
   SceneOptions scene_options;
-  bool quiet = false, oracle = false, progress = false, exact = false;
+  bool quiet = false, oracle = false, progress = false, exact = false, adaptive_given = false;
   long long exact_samples = -1;  // -1: ExactOptions' default
   double exact_tolerance = 1e-6;
   double error_target = 0.0;
@@ -70,6 +71,10 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   }
   if (!(a.exact_tolerance >= 1e-12 && a.exact_tolerance <= 0.1))
     throw UsageError("--exact-tolerance " + std::to_string(a.exact_tolerance) + ": expected 1e-12 ... 0.1");
+  std::optional<AdaptiveOptions> adaptive;
+  if (a.adaptive_given) adaptive = AdaptiveOptions{parse_tolerance(a.adaptive)};
+  if (adaptive && a.exact)
+    throw UsageError("--adaptive with --exact: the exact image has no samples to stop early (see --reference exact)");
 
   // Nothing is loaded before every output can be written: its folder exists and is writable, OIIO has a writer
   // for the image's extension.
@@ -115,6 +120,8 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   if ((a.scene_options.samples_given || !a.scene_options.sampling.empty()) && !has_sampled_lights(scene))
     warn(std::string(a.scene_options.samples_given ? "--samples" : "--sampling") + " does nothing: " + a.scene +
          " has no area or volume light (only those are sampled)");
+  if (adaptive && !has_sampled_lights(scene))
+    warn("--adaptive does nothing: " + a.scene + " has no area or volume light (only those are sampled)");
   if (reference && (reference->width != width || reference->height != height))
     throw InputError("--reference " + a.reference + ": " + std::to_string(reference->width) + "x" +
                      std::to_string(reference->height) + ", but the render is " + std::to_string(width) + "x" +
@@ -144,6 +151,7 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   PreparedScene prepared = prepare_scene(std::move(scene));
   prepared.seconds.load += read_seconds;
   for (const std::string& w : prepared.geometry.warnings) warn(w);
+  if (adaptive) make_adaptive(prepared.packed, prepared.lights, *adaptive);
 
   StatsReport report;
   report.command = inv.command_line;
@@ -251,6 +259,10 @@ CLI::App* add_render_command(CLI::App& app, CommandAction& action) {
   sub->add_option("--crop", a->scene_options.crop,
                   "render only the window X,Y,W,H of the full image (output W x H, the same pixels)");
   add_sampling_options(*sub, a->scene_options);
+  sub->add_option("--adaptive", a->adaptive,
+                  "adaptive light sampling: each light stops where its estimated error is below TOL (>= 0; "
+                  "docs/SAMPLING.md)")
+      ->type_name("TOL");
   sub->add_option("--stats", a->stats, "write render statistics as JSON");
   sub->add_option("--reference", a->reference,
                   "compare the linear image with this image, or with `exact`, the exact image (RMSE, PSNR, max)");
@@ -276,6 +288,7 @@ CLI::App* add_render_command(CLI::App& app, CommandAction& action) {
   sub->callback([sub, a, &action]() {
     note_given(*sub, a->scene_options);
     a->error_target_given = sub->count("--error-target") > 0;
+    a->adaptive_given = sub->count("--adaptive") > 0;
     action = [a](const Invocation& inv) { return run_render(*a, inv); };
   });
   return sub;

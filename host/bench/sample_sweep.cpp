@@ -2,6 +2,7 @@
 #include "bench/sample_sweep.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "app/error_target.h"
 #include "core/interrupt.h"
 #include "image/image_io.h"
+#include "render/adaptive_lights.h"
 #include "render/prepared_scene.h"
 
 namespace phongcl {
@@ -37,14 +39,15 @@ std::vector<std::pair<Sampling, std::uint32_t>> sweep_rows(const SweepOptions& o
 }
 
 namespace {
-// Renders `p` o.repeat times: the median seconds, the rays and the error of the last image.
-void time_point(ClRenderer& renderer, const PreparedScene& p, const SweepOptions& o, const Image& reference,
-                SweepPoint& pt) {
+// Renders `p` o.repeat times: the median seconds, the rays and the error of the last image; returns its stats.
+RenderStats time_point(ClRenderer& renderer, const PreparedScene& p, const SweepOptions& o, const Image& reference,
+                       SweepPoint& pt) {
   pt.point_lights = p.lights.samples.size();
   std::vector<double> secs;
   Image img;
+  RenderStats st;
   for (int rep = 0; rep < std::max(1, o.repeat); ++rep) {
-    RenderStats st;
+    st = RenderStats{};
     img = renderer.render(p.packed, LaunchOptions{}, st);
     secs.push_back(st.seconds.render);
     pt.shadow_rays = st.shadow_rays;
@@ -52,6 +55,7 @@ void time_point(ClRenderer& renderer, const PreparedScene& p, const SweepOptions
   std::sort(secs.begin(), secs.end());
   pt.median_seconds = secs[secs.size() / 2];
   pt.error = compare_images(img, reference);
+  return st;
 }
 }  // namespace
 
@@ -66,6 +70,21 @@ SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& file, 
   pt.sampling = to_string(pattern);
   pt.samples_requested = n;
   time_point(renderer, p, o, reference, pt);
+  return pt;
+}
+
+SweepPoint sweep_adaptive_point(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
+                                double tolerance, const Image& reference) {
+  PreparedScene p = prepare_scene(file, o.size);
+  make_adaptive(p.packed, p.lights, AdaptiveOptions{tolerance});
+  SweepPoint pt;
+  pt.sampling = "adaptive";
+  pt.tolerance = tolerance;
+  const AdaptiveStats a = time_point(renderer, p, o, reference, pt).adaptive;
+  // The samples column: the mean samples visited per lit pixel and light.
+  if (a.lit_pixels > 0 && a.lights > 0)
+    pt.samples_requested = static_cast<std::uint32_t>(std::lround(
+        static_cast<double>(a.samples_visited) / static_cast<double>(a.lit_pixels) / static_cast<double>(a.lights)));
   return pt;
 }
 
@@ -125,22 +144,35 @@ std::vector<SweepPoint> run_sweep(ClRenderer& renderer, const std::filesystem::p
     throw_if_interrupted();
     points.push_back(sweep_target_point(renderer, file, o, target, reference));
   }
+  for (double tolerance : o.adaptive) {
+    throw_if_interrupted();
+    points.push_back(sweep_adaptive_point(renderer, file, o, tolerance, reference));
+  }
   return points;
 }
+
+namespace {
+// The sampling column: the pattern, "adaptive:TOL" for an adaptive row, "target:E" for an error-target row.
+std::string sampling_label(const SweepPoint& p) {
+  char value[32];
+  if (p.error_target > 0) {
+    std::snprintf(value, sizeof value, "%g", p.error_target);
+    return std::string("target:") + value;
+  }
+  if (p.tolerance < 0) return p.sampling;
+  std::snprintf(value, sizeof value, "%g", p.tolerance);
+  return p.sampling + ":" + value;
+}
+}  // namespace
 
 std::string sweep_table(const std::vector<SweepPoint>& pts) {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-12s %8s %12s %13s %10s %12s %12s %9s\n", "sampling", "samples",
+  std::snprintf(line, sizeof line, "%-15s %8s %12s %13s %10s %12s %12s %9s\n", "sampling", "samples",
                 "point_lights", "shadow_rays", "median_s", "rmse", "max_abs", "psnr_dB");
   o << line;
   for (const auto& p : pts) {
-    char label[64];
-    if (p.error_target > 0)
-      std::snprintf(label, sizeof label, "target %.0e", p.error_target);
-    else
-      std::snprintf(label, sizeof label, "%s", p.sampling.c_str());
-    std::snprintf(line, sizeof line, "%-12s %8u %12llu %13llu %10.4f %12.4g %12.4g %9.2f\n", label,
+    std::snprintf(line, sizeof line, "%-15s %8u %12llu %13llu %10.4f %12.4g %12.4g %9.2f\n", sampling_label(p).c_str(),
                   p.samples_requested, static_cast<unsigned long long>(p.point_lights),
                   static_cast<unsigned long long>(p.shadow_rays), p.median_seconds,
                   p.error.rmse, p.error.max_abs, p.error.psnr);
@@ -154,7 +186,7 @@ std::string sweep_csv(const std::vector<SweepPoint>& pts) {
   o << "sampling,samples,point_lights,shadow_rays,median_seconds,rmse,max_abs,psnr,error_target,predicted_rmse,"
        "pilot_seconds\n";
   for (const auto& p : pts)
-    o << p.sampling << ',' << p.samples_requested << ',' << p.point_lights << ',' << p.shadow_rays << ','
+    o << sampling_label(p) << ',' << p.samples_requested << ',' << p.point_lights << ',' << p.shadow_rays << ','
       << p.median_seconds << ',' << p.error.rmse << ',' << p.error.max_abs << ',' << p.error.psnr << ','
       << p.error_target << ',' << p.predicted_rmse << ',' << p.pilot_seconds << '\n';
   return o.str();
@@ -179,6 +211,8 @@ std::string sweep_json(const std::vector<SweepPoint>& pts, const std::string& sc
       j["points"][i]["error_target"] = pts[i].error_target;
       j["points"][i]["predicted_rmse"] = pts[i].predicted_rmse;
       j["points"][i]["pilot_seconds"] = pts[i].pilot_seconds;
+    } else if (pts[i].tolerance >= 0) {
+      j["points"][i]["tolerance"] = pts[i].tolerance;
     }
   return j.dump(2) + "\n";
 }

@@ -17,13 +17,16 @@
 namespace phongcl {
 
 struct SweepPoint {
-  std::string sampling;                 // the pattern, or "error-target" for a row of --error-targets
+  std::string sampling;                 // the pattern, "error-target" (--error-targets) or "adaptive" (--adaptive)
   std::uint32_t samples_requested = 0;  // an error-target row: the count chosen for the first sampled light
   double error_target = 0.0;            // an error-target row: E, its predicted RMSE and its pilot's seconds
   double predicted_rmse = 0.0, pilot_seconds = 0.0;
   std::uint64_t point_lights = 0, shadow_rays = 0;
   double median_seconds = 0;
   ImageError error;
+  // An adaptive row (sampling "adaptive", the scene's own samples): its tolerance, and in samples_requested the mean
+  // samples per pixel per light it visited (rounded). -1 for the fixed-count rows.
+  double tolerance = -1;
 };
 
 struct SweepOptions {
@@ -37,6 +40,7 @@ struct SweepOptions {
   int repeat = 3;
   SceneOverrides size;                     // width/height overrides
   bool progress = false;                   // a progress line while the reference renders (a terminal only)
+  std::vector<double> adaptive;            // tolerances of adaptive rows (render --adaptive), after the others
 };
 
 // What the errors are measured against, and that reference's own estimated RMS error (< 0: not known).
@@ -59,6 +63,9 @@ SweepPoint sweep_point(ClRenderer& renderer, const std::filesystem::path& scene_
 // A row of the error targets: the counts planned for E (scene's patterns), then rendered and timed like the others.
 SweepPoint sweep_target_point(ClRenderer& renderer, const std::filesystem::path& scene_file,
                               const SweepOptions& options, double target, const Image& reference);
+// One adaptive row: the scene with its own samples and patterns, rendered with --adaptive `tolerance`.
+SweepPoint sweep_adaptive_point(ClRenderer& renderer, const std::filesystem::path& scene_file,
+                                const SweepOptions& options, double tolerance, const Image& reference);
 std::string sweep_table(const std::vector<SweepPoint>& points);
 std::string sweep_csv(const std::vector<SweepPoint>& points);
 std::string sweep_json(const std::vector<SweepPoint>& points, const std::string& scene,
