@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace phongcl::cli_test {
 
 namespace fs = std::filesystem;
@@ -30,6 +32,12 @@ inline CliRun run(const std::string& args, bool with_stderr = true) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// A JSON file the binary wrote (--stats, --json).
+inline nlohmann::json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
 }
 
 inline bool contains(const std::string& text, const std::string& part) {

@@ -3,10 +3,6 @@
 // the options are checked before anything renders.
 #include <gtest/gtest.h>
 
-#include <fstream>
-
-#include <nlohmann/json.hpp>
-
 #include "cli_support.h"
 
 namespace phongcl {
@@ -15,12 +11,8 @@ namespace {
 using cli_test::CliRun;
 using cli_test::CliTest;
 using cli_test::contains;
+using cli_test::read_json;
 using cli_test::run;
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 class CliExact : public CliTest {};
 
