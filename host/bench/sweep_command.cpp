@@ -85,7 +85,8 @@ int run_sweep_command(const SweepArgs& a) {
   // Each pattern's convergence: the least-squares slope of log RMSE against log samples.
   std::vector<std::string> patterns;
   for (const SweepPoint& p : pts)
-    if (p.error_target == 0 && std::find(patterns.begin(), patterns.end(), p.sampling) == patterns.end())
+    if (p.error_target == 0 && p.tolerance < 0 &&
+        std::find(patterns.begin(), patterns.end(), p.sampling) == patterns.end())
       patterns.push_back(p.sampling);
   for (const std::string& p : patterns) {
     const double slope = fitted_slope(pts, p);

@@ -116,7 +116,9 @@ void write_sweep_plot(const std::vector<SweepPoint>& pts, const fs::path& png, c
     for (std::size_t k = 0; k < patterns.size(); ++k) {
       const double slope = fitted_slope(pts, patterns[k]);
       char label[128];
-      if (std::isnan(slope))
+      if (patterns[k] == "adaptive")  // x is the mean of the samples it visited: no power law in the scene's count
+        std::snprintf(label, sizeof label, "adaptive (x: mean samples visited)");
+      else if (std::isnan(slope))
         std::snprintf(label, sizeof label, "%s", patterns[k].c_str());
       else
         std::snprintf(label, sizeof label, "%s (slope %.2f)", patterns[k].c_str(), slope);
