@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "lights/chunk_order.h"
 #include "lights/light_samples.h"
 #include "render/packed_scene.h"
 
@@ -19,12 +20,5 @@ struct AdaptiveOptions {
 
 // Turns on features.adaptive and repacks packed.light_soa from packed.lights (which pack_scene built from `lights`).
 void make_adaptive(PackedScene& packed, const ExpandedLights& lights, const AdaptiveOptions& options);
-
-// The order to visit chunks in, given their centroids and the bounds of the light's samples: chunk n of the order is
-// the unused one nearest to point n of the unscrambled Sobol sequence (dimensions 1-3 on the axes of the bounds,
-// largest extent first, in coordinates normalised by the bounds), so each prefix of 2^j chunks is spread like a
-// Sobol net over the light. Ties go to the lower index. More than 4096 chunks: their own order (O(n^2) otherwise).
-std::vector<std::uint32_t> spread_chunk_order(const std::vector<glm::dvec3>& centroids, const glm::dvec3& lo,
-                                              const glm::dvec3& hi);
 
 }  // namespace phongcl

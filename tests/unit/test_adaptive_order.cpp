@@ -1,11 +1,11 @@
-// The chunk order of adaptive light sampling (render/adaptive_lights.h): a permutation whose every prefix of 2^j
+// The chunk order of adaptive light sampling (lights/chunk_order.h): a permutation whose every prefix of 2^j
 // chunks is spread over the light like a Sobol net (docs/SAMPLING.md "Adaptive sampling").
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <set>
 
-#include "render/adaptive_lights.h"
+#include "lights/chunk_order.h"
 
 namespace phongcl {
 
