@@ -7,7 +7,6 @@
 
 #include "core/error.h"
 #include "image/image_compare.h"
-#include "render/prepared_scene.h"
 
 namespace phongcl {
 
@@ -37,8 +36,9 @@ std::uint32_t achievable(const Light& l, double n) {
 
 class Pilot {
  public:
-  Pilot(ClRenderer& r, const Scene& scene, int pixels) : renderer_(r), base_(scene) {
-    const double w = scene.camera.width, h = scene.camera.height;
+  Pilot(ClRenderer& r, const PreparedScene& prepared, int pixels)
+      : renderer_(r), prepared_(prepared), base_(prepared.scene) {
+    const double w = base_.camera.width, h = base_.camera.height;
     const double f = std::min(1.0, std::sqrt(pixels / (w * h)));
     base_.camera.width = std::max(1, static_cast<int>(std::lround(w * f)));
     base_.camera.height = std::max(1, static_cast<int>(std::lround(h * f)));
@@ -55,7 +55,7 @@ class Pilot {
     s.lights[0].samples = n;
     s.lights[0].sampling = pattern;
     s.lights[0].seed = seed & ((1ull << 53) - 1);
-    const PreparedScene p = prepare_scene(s);
+    const PreparedScene p = prepare_variant(prepared_, std::move(s));
     RenderStats st;
     ++renders_;
     return renderer_.render(p.packed, LaunchOptions{}, st);
@@ -85,18 +85,20 @@ class Pilot {
 
  private:
   ClRenderer& renderer_;
+  const PreparedScene& prepared_;  // its geometry and BVH serve every pilot render
   Scene base_;
   int renders_ = 0;
 };
 
 }  // namespace
 
-ErrorTargetPlan plan_error_target(ClRenderer& renderer, const Scene& scene, const ErrorTargetOptions& o) {
+ErrorTargetPlan plan_error_target(ClRenderer& renderer, const PreparedScene& prepared, const ErrorTargetOptions& o) {
+  const Scene& scene = prepared.scene;
   PHONGCL_CHECK(o.target > 0.0, "plan_error_target: the target must be positive");
   const auto t0 = Clock::now();
   ErrorTargetPlan plan;
   plan.target = o.target;
-  Pilot pilot(renderer, scene, o.pilot_pixels);
+  Pilot pilot(renderer, prepared, o.pilot_pixels);
   plan.pilot_width = pilot.width();
   plan.pilot_height = pilot.height();
   std::vector<std::uint32_t> sampled;

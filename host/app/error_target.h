@@ -10,7 +10,7 @@
 
 #include "cl/cl_renderer.h"
 #include "render/error_target_plan.h"
-#include "scene/scene.h"
+#include "render/prepared_scene.h"
 
 namespace phongcl {
 
@@ -19,9 +19,10 @@ struct ErrorTargetOptions {
   int pilot_pixels = 16384;  // the pilot's size: at most about this many pixels, the scene's aspect
 };
 
-// The plan for `scene` (overrides applied); `scene` itself is not changed. InputError when it has no area or volume
-// light.
-ErrorTargetPlan plan_error_target(ClRenderer& renderer, const Scene& scene, const ErrorTargetOptions& options);
+// The plan for `prepared` (overrides applied; the pilots reuse its geometry and BVH through prepare_variant), which
+// is not changed. InputError when it has no area or volume light.
+ErrorTargetPlan plan_error_target(ClRenderer& renderer, const PreparedScene& prepared,
+                                  const ErrorTargetOptions& options);
 // Sets each planned light's samples to the chosen count.
 void apply_error_target(Scene& scene, const ErrorTargetPlan& plan);
 

@@ -17,8 +17,9 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 // The shadowed render minus the unshadowed one, with M stratified samples per area and volume light drawn from
 // seed variant `variant`: minus the light that the shadows remove, per pixel and channel.
-std::vector<double> shadow_difference(ClRenderer& renderer, const Scene& scene, std::uint32_t samples, int variant) {
-  Scene s = scene;
+std::vector<double> shadow_difference(ClRenderer& renderer, const PreparedScene& base, std::uint32_t samples,
+                                      int variant) {
+  Scene s = base.scene;
   for (Light& l : s.lights) {
     if (l.type != LightType::area && l.type != LightType::volume) continue;
     l.samples = samples;
@@ -29,7 +30,7 @@ std::vector<double> shadow_difference(ClRenderer& renderer, const Scene& scene, 
   std::vector<double> diff;
   for (const bool shadows : {true, false}) {
     s.render.shadows = shadows;
-    const PreparedScene p = prepare_scene(s);
+    const PreparedScene p = prepare_variant(base, s);
     RenderStats st;
     const Image img = renderer.render(p.packed, LaunchOptions{}, st);
     if (diff.empty()) diff.assign(img.rgb.size(), 0.0);
@@ -40,8 +41,8 @@ std::vector<double> shadow_difference(ClRenderer& renderer, const Scene& scene, 
 
 }  // namespace
 
-ExactImage render_exact(ClRenderer& renderer, const Scene& scene, const SceneGeometry& geometry,
-                        const ExpandedLights& lights, const ExactOptions& options) {
+ExactImage render_exact(ClRenderer& renderer, const PreparedScene& prepared, const ExactOptions& options) {
+  const Scene& scene = prepared.scene;
   PHONGCL_CHECK(options.visibility_samples >= 1, "render_exact: visibility_samples must be positive");
   ExactImage out;
   const auto t0 = Clock::now();
@@ -50,15 +51,15 @@ ExactImage render_exact(ClRenderer& renderer, const Scene& scene, const SceneGeo
   ReferenceOptions ro;
   ro.exact_lights = true;
   ro.tolerance = options.tolerance;
-  out.image = render_reference(unshadowed, geometry, lights, options.threads, ro, &out.quadrature);
+  out.image = render_reference(unshadowed, prepared.geometry, prepared.lights, options.threads, ro, &out.quadrature);
   out.seconds_integrals = since(t0);
   if (!scene.render.shadows) return out;
 
   const auto t1 = Clock::now();
   out.shadows = true;
   out.visibility_samples = options.visibility_samples;
-  const std::vector<double> a = shadow_difference(renderer, scene, options.visibility_samples, 0);
-  const std::vector<double> b = shadow_difference(renderer, scene, options.visibility_samples, 1);
+  const std::vector<double> a = shadow_difference(renderer, prepared, options.visibility_samples, 0);
+  const std::vector<double> b = shadow_difference(renderer, prepared, options.visibility_samples, 1);
   PHONGCL_CHECK(a.size() == out.image.rgb.size(), "render_exact: kernel and reference images differ in size");
   double sum2 = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {

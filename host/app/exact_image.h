@@ -36,8 +36,7 @@ struct ExactImage {
   std::string summary() const;  // one line for the terminal
 };
 
-// `scene` is the scene as it would be rendered (overrides applied); the kernels run on `renderer`, whole images.
-ExactImage render_exact(ClRenderer& renderer, const Scene& scene, const SceneGeometry& geometry,
-                        const ExpandedLights& lights, const ExactOptions& options);
+// `prepared` is the scene as it would be rendered (overrides applied); the kernels run on `renderer`, whole images.
+ExactImage render_exact(ClRenderer& renderer, const PreparedScene& prepared, const ExactOptions& options);
 
 }  // namespace phongcl

@@ -133,12 +133,17 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
     launch.window_height = crop->height;
   }
 
+  PreparedScene prepared = prepare_scene(std::move(scene));
+  prepared.seconds.load += read_seconds;
+  for (const std::string& w : prepared.geometry.warnings) warn(w);
   std::optional<ErrorTargetPlan> plan;
   if (a.error_target_given) {
     ErrorTargetOptions eo;
     eo.target = a.error_target;
-    plan = plan_error_target(renderer, scene, eo);
-    apply_error_target(scene, *plan);
+    plan = plan_error_target(renderer, prepared, eo);
+    Scene planned = prepared.scene;
+    apply_error_target(planned, *plan);
+    prepared = prepare_variant(prepared, std::move(planned));
     if (!a.quiet) {
       std::printf("error target %.3g: predicted RMSE %.3g (pilot %dx%d, %d renders, %.2f s)\n", plan->target,
                   plan->predicted_rmse, plan->pilot_width, plan->pilot_height, plan->pilot_renders,
@@ -148,9 +153,6 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
                     c.sampling.c_str(), c.scene_samples, c.chosen, c.slope, c.predicted_rmse);
     }
   }
-  PreparedScene prepared = prepare_scene(std::move(scene));
-  prepared.seconds.load += read_seconds;
-  for (const std::string& w : prepared.geometry.warnings) warn(w);
   if (adaptive) make_adaptive(prepared.packed, prepared.lights, *adaptive);
 
   StatsReport report;
@@ -181,7 +183,7 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   if (a.exact) {
     // The exact image instead of the kernels' (app/exact_image.h); its time is the render's.
     const auto te = Clock::now();
-    ExactImage exact = render_exact(renderer, prepared.scene, prepared.geometry, prepared.lights, exact_options);
+    ExactImage exact = render_exact(renderer, prepared, exact_options);
     st.seconds.render = since(te);
     image = std::move(exact.image);
     ExactStats es;
@@ -204,8 +206,7 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
   if (!writes_output()) return exit_ok;  // an MPI rank other than 0: its bands went to rank 0
 
   if (exact_reference) {
-    const ExactImage exact =
-        render_exact(renderer, prepared.scene, prepared.geometry, prepared.lights, exact_options);
+    const ExactImage exact = render_exact(renderer, prepared, exact_options);
     if (!a.quiet) std::printf("%s\n", exact.summary().c_str());
     reference = exact.image;
   }

@@ -90,12 +90,13 @@ SweepPoint sweep_adaptive_point(ClRenderer& renderer, const std::filesystem::pat
 
 SweepPoint sweep_target_point(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
                               double target, const Image& reference) {
-  Scene scene = prepare_scene(file, o.size).scene;
+  const PreparedScene base = prepare_scene(file, o.size);
   ErrorTargetOptions eo;
   eo.target = target;
-  const ErrorTargetPlan plan = plan_error_target(renderer, scene, eo);
+  const ErrorTargetPlan plan = plan_error_target(renderer, base, eo);
+  Scene scene = base.scene;
   apply_error_target(scene, plan);
-  const PreparedScene p = prepare_scene(std::move(scene));
+  const PreparedScene p = prepare_variant(base, std::move(scene));
   SweepPoint pt;
   pt.sampling = "error-target";
   pt.samples_requested = plan.lights.empty() ? 0 : plan.lights.front().chosen;
@@ -109,7 +110,7 @@ SweepPoint sweep_target_point(ClRenderer& renderer, const std::filesystem::path&
 Image sweep_exact_reference(ClRenderer& renderer, const std::filesystem::path& file, const SweepOptions& o,
                             SweepReference* info) {
   const PreparedScene p = prepare_scene(file, o.size);
-  ExactImage exact = render_exact(renderer, p.scene, p.geometry, p.lights, o.exact);
+  ExactImage exact = render_exact(renderer, p, o.exact);
   if (info) {
     info->description = "the exact image (" + exact.summary() + ")";
     info->rms_error = exact.rms_error();

@@ -2,14 +2,11 @@
 #include "render/adaptive_lights.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 #include "core/error.h"
 #include "lights/chunk_order.h"
-#include "lights/sampling.h"
 
 namespace phongcl {
 

@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "core/error.h"
 #include "scene/scene_reader.h"
 
 namespace phongcl {
@@ -47,5 +48,21 @@ PreparedScene prepare_scene(const std::filesystem::path& file, const SceneOverri
 }
 
 PreparedScene prepare_scene(Scene scene) { return prepare_from(std::move(scene), 0.0); }
+
+PreparedScene prepare_variant(const PreparedScene& base, Scene variant) {
+  PHONGCL_CHECK(variant.objects.size() == base.scene.objects.size() &&
+                    kernel_origin(variant) == kernel_origin(base.scene),
+                "prepare_variant: the variant must keep the base's objects and eye");
+  PreparedScene p;
+  p.scene = std::move(variant);
+  p.geometry = base.geometry;
+  p.bvh = base.bvh;
+  p.seconds = base.seconds;
+  const auto t0 = Clock::now();
+  p.lights = expand_lights(p.scene);
+  p.seconds.lights = since(t0);
+  p.packed = pack_scene(p.scene, p.geometry, p.lights, p.bvh);
+  return p;
+}
 
 }  // namespace phongcl

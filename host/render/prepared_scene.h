@@ -27,5 +27,9 @@ PreparedScene prepare_scene(const std::filesystem::path& file, const SceneOverri
 BvhBuildOptions render_bvh_options();
 // The same from an already read scene (tests build scenes in code).
 PreparedScene prepare_scene(Scene scene);
+// `variant` on base's geometry and BVH: its lights expanded and everything packed again, nothing loaded or built.
+// For variants that change only lights, image size and render settings (pilots, seeds, shadows on or off): the
+// objects and the eye must be base's (the BVH is of eye-relative triangles).
+PreparedScene prepare_variant(const PreparedScene& base, Scene variant);
 
 }  // namespace phongcl
