@@ -39,19 +39,20 @@ inline lanef blinn_cosine(float3 N, float3 V, lanef lx, lanef ly, lanef lz, lane
    x = 0: log2 gives -inf, e (-inf) = -inf and exp2 gives 0, as pow does. */
 inline lanef spec_power(lanef x, lanef e) { return exp2(e * log2(x)); }
 
-/* The lighting of the samples in one chunk's PCL_LANES lanes from `chunk` at point p: each lane's contribution in
-   *cr, *cg, *cb (0 in lanes that add nothing), the rays traced added to *rays (and, with PHONGCL_ADAPTIVE, the
-   lanes that add light, in front of the surface, lit by the light's cone or face and not blocked, to *lit, and the
-   specular part of the contributions, summed over lanes and channels, to *specular).
-   Returns 0, and leaves *cr, *cg, *cb unset, when no lane can add anything (every light behind the surface or
-   invalid): the caller skips the chunk. */
-inline int chunk_lighting(const SceneRefs* s, const ShadingPoint* p, __global const float* chunk, int has_specular,
-                          lanef* cr, lanef* cg, lanef* cb, uint* rays, uint* lit, float* specular) {
-  const float3 P = p->P, N = p->N, Ng = p->Ng, V = p->V, origin_front = p->origin_front,
-               origin_back = p->origin_back, kd = p->kd, ks = p->ks;
+/* The unshadowed terms of the samples in one chunk's PCL_LANES lanes from `chunk` at point p: each lane's
+   contribution (without its shadow ray) and the direction to its light, and the lanes that add light if nothing
+   blocks them (valid, in front of the surface, lit by the light's cone or face). */
+typedef struct {
+  lanef cr, cg, cb; /* the contributions, 0 in lanes that are not active */
+  lanef lx, ly, lz; /* the unit direction to the light */
+  lanei active;
+} ChunkTerms;
+
+/* Returns 0, and leaves *t partly unset, when no lane can add anything (every light behind the surface or invalid):
+   the caller skips the chunk. */
+inline int chunk_terms(const ShadingPoint* p, __global const float* chunk, int has_specular, ChunkTerms* t) {
+  const float3 P = p->P, N = p->N, V = p->V, kd = p->kd, ks = p->ks;
   const float shininess = p->shininess;
-  __global const PacketNode* nodes = s->packet_nodes;
-  __global const float4* tri_verts = s->tri_verts;
   lanef kind = LF(PCL_LF_KIND);
   lanef dx = LF(PCL_LF_PX) - P.x, dy = LF(PCL_LF_PY) - P.y, dz = LF(PCL_LF_PZ) - P.z;
   lanef r2 = dx * dx + dy * dy + dz * dz;
@@ -85,38 +86,6 @@ inline int chunk_lighting(const SceneRefs* s, const ShadingPoint* p, __global co
 #endif
   active &= LANE_MASK(scale > 0.0f);
   scale = select(scale, scale / r2, LANE_MASK(LF(PCL_LF_INVERSE_SQUARE) != 0.0f));
-#if PHONGCL_SHADOWS
-  if (LANE_ANY(active)) {
-    /* Each lane starts on the side of the surface its light is on; the lanes of each side form one packet with
-       one origin (packet_triangle's shared-origin form), so a chunk whose lights straddle the plane of Ng traces
-       two packets. */
-    lanei front = LANE_MASK((Ng.x * lx + Ng.y * ly + Ng.z * lz) >= 0.0f);
-    *rays += count_lanes(active);
-    lanei sides[2] = {active & front, active & ~front};
-    float3 origins[2] = {origin_front, origin_back};
-    for (int side = 0; side < 2; ++side) {
-      if (!LANE_ANY(sides[side])) continue;
-      RayPacket pk;
-      pk.o = origins[side];
-      /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or
-         the unit direction to infinity for directional lights. */
-      pk.dx = LF(PCL_LF_PX) - pk.o.x;
-      pk.dy = LF(PCL_LF_PY) - pk.o.y;
-      pk.dz = LF(PCL_LF_PZ) - pk.o.z;
-      pk.tmax = LANEF(1.0f - 1e-4f);
-#if PHONGCL_HAS_DIRECTIONAL
-      pk.dx = select(pk.dx, lx, directional);
-      pk.dy = select(pk.dy, ly, directional);
-      pk.dz = select(pk.dz, lz, directional);
-      pk.tmax = select(pk.tmax, LANEF(INFINITY), directional);
-#endif
-      pk.ix = safe_rcp(pk.dx);
-      pk.iy = safe_rcp(pk.dy);
-      pk.iz = safe_rcp(pk.dz);
-      active &= ~packet_occluded(nodes, tri_verts, &pk, sides[side]);
-    }
-  }
-#endif
   lanef diffuse = k * scale;
   lanef spec = LANEF(0.0f);
 #if PHONGCL_SPECULAR
@@ -146,15 +115,87 @@ inline int chunk_lighting(const SceneRefs* s, const ShadingPoint* p, __global co
   }
 #endif
   lanef zero = LANEF(0.0f);
-  *cr = select(zero, LF(PCL_LF_IR) * (kd.x * diffuse + ks.x * spec), active);
-  *cg = select(zero, LF(PCL_LF_IG) * (kd.y * diffuse + ks.y * spec), active);
-  *cb = select(zero, LF(PCL_LF_IB) * (kd.z * diffuse + ks.z * spec), active);
-#if PHONGCL_ADAPTIVE
-  *lit += count_lanes(active);
+  t->cr = select(zero, LF(PCL_LF_IR) * (kd.x * diffuse + ks.x * spec), active);
+  t->cg = select(zero, LF(PCL_LF_IG) * (kd.y * diffuse + ks.y * spec), active);
+  t->cb = select(zero, LF(PCL_LF_IB) * (kd.z * diffuse + ks.z * spec), active);
+  t->lx = lx;
+  t->ly = ly;
+  t->lz = lz;
+  t->active = active;
+  return 1;
+}
+
+#if PHONGCL_SHADOWS
+/* The lanes of `trace` whose segment from p to the light position (px, py, pz) is blocked (t in (0, 1 - 1e-4): hits
+   closer to the light than 1e-4 r are ignored), or, in `directional` lanes, whose ray along the unit (lx, ly, lz)
+   is; `front`: the lanes whose light is on the front side of Ng. The rays traced are added to *rays. Each lane
+   starts on the side of the surface its light is on; the lanes of each side form one packet with one origin
+   (packet_triangle's shared-origin form), so lanes whose lights straddle the plane of Ng trace two packets. */
+inline lanei segments_blocked(const SceneRefs* s, const ShadingPoint* p, lanef px, lanef py, lanef pz, lanef lx,
+                              lanef ly, lanef lz, lanei directional, lanei front, lanei trace, uint* rays) {
+  lanei blocked = LANEI(0);
+  if (!LANE_ANY(trace)) return blocked;
+  *rays += count_lanes(trace);
+  lanei sides[2] = {trace & front, trace & ~front};
+  float3 origins[2] = {p->origin_front, p->origin_back};
+  for (int side = 0; side < 2; ++side) {
+    if (!LANE_ANY(sides[side])) continue;
+    RayPacket pk;
+    pk.o = origins[side];
+    pk.dx = px - pk.o.x;
+    pk.dy = py - pk.o.y;
+    pk.dz = pz - pk.o.z;
+    pk.tmax = LANEF(1.0f - 1e-4f);
+#if PHONGCL_HAS_DIRECTIONAL
+    pk.dx = select(pk.dx, lx, directional);
+    pk.dy = select(pk.dy, ly, directional);
+    pk.dz = select(pk.dz, lz, directional);
+    pk.tmax = select(pk.tmax, LANEF(INFINITY), directional);
 #endif
-#if PHONGCL_ADAPTIVE && PHONGCL_SPECULAR
-  *specular += lane_sum(
-      select(zero, (LF(PCL_LF_IR) * ks.x + LF(PCL_LF_IG) * ks.y + LF(PCL_LF_IB) * ks.z) * spec, active));
+    pk.ix = safe_rcp(pk.dx);
+    pk.iy = safe_rcp(pk.dy);
+    pk.iz = safe_rcp(pk.dz);
+    blocked |= packet_occluded(s->packet_nodes, s->tri_verts, &pk, sides[side]);
+  }
+  return blocked;
+}
+
+/* The lanes on the front side of Ng: those whose direction to the light has Ng.l >= 0. */
+inline lanei front_lanes(const ShadingPoint* p, const ChunkTerms* t) {
+  const float3 Ng = p->Ng;
+  return LANE_MASK((Ng.x * t->lx + Ng.y * t->ly + Ng.z * t->lz) >= 0.0f);
+}
+
+/* The lanes of `trace` (a subset of t->active) whose shadow ray is blocked; the rays traced are added to *rays. */
+inline lanei chunk_blocked(const SceneRefs* s, const ShadingPoint* p, __global const float* chunk,
+                           const ChunkTerms* t, lanei trace, uint* rays) {
+#if PHONGCL_HAS_DIRECTIONAL
+  const lanei directional = LANE_MASK(LF(PCL_LF_KIND) == LANEF((float)PCL_LIGHT_DIRECTIONAL));
+#else
+  const lanei directional = LANEI(0);
+#endif
+  return segments_blocked(s, p, LF(PCL_LF_PX), LF(PCL_LF_PY), LF(PCL_LF_PZ), t->lx, t->ly, t->lz, directional,
+                          front_lanes(p, t), trace, rays);
+}
+#endif
+
+/* The lighting of the samples in one chunk's PCL_LANES lanes: each lane's contribution in *cr, *cg, *cb (0 in lanes
+   that add nothing, blocked ones included), the rays traced added to *rays. Returns 0, and leaves *cr, *cg, *cb
+   unset, when no lane can add anything: the caller skips the chunk. */
+inline int chunk_lighting(const SceneRefs* s, const ShadingPoint* p, __global const float* chunk, int has_specular,
+                          lanef* cr, lanef* cg, lanef* cb, uint* rays) {
+  ChunkTerms t;
+  if (!chunk_terms(p, chunk, has_specular, &t)) return 0;
+  lanef zero = LANEF(0.0f);
+#if PHONGCL_SHADOWS
+  const lanei lit = t.active & ~chunk_blocked(s, p, chunk, &t, t.active, rays);
+  *cr = select(zero, t.cr, lit);
+  *cg = select(zero, t.cg, lit);
+  *cb = select(zero, t.cb, lit);
+#else
+  *cr = t.cr;
+  *cg = t.cg;
+  *cb = t.cb;
 #endif
   return 1;
 }
@@ -170,14 +211,13 @@ inline float3 direct_lighting(const SceneRefs* s, const ShadingPoint* p, uint* s
   const uint per_chunk = PCL_PACKET / PCL_LANES;
   const uint groups = s->light_chunks * per_chunk;
   lanef acc_r = LANEF(0.0f), acc_g = LANEF(0.0f), acc_b = LANEF(0.0f);
-  uint rays = 0, lit = 0; /* lit and specular: counted only with PHONGCL_ADAPTIVE (adaptive.cl) */
-  float specular = 0.0f;
+  uint rays = 0;
   const int has_specular = has_specular_term(p);
   for (uint g = 0; g < groups; ++g) {
     __global const float* chunk =
         light_soa + (g / per_chunk) * (PCL_LF_COUNT * PCL_PACKET) + (g % per_chunk) * PCL_LANES;
     lanef cr, cg, cb;
-    if (!chunk_lighting(s, p, chunk, has_specular, &cr, &cg, &cb, &rays, &lit, &specular)) continue;
+    if (!chunk_lighting(s, p, chunk, has_specular, &cr, &cg, &cb, &rays)) continue;
     acc_r += cr;
     acc_g += cg;
     acc_b += cb;

@@ -44,17 +44,15 @@ inline float3 light_point(const SceneRefs* s, ShadingPoint p, uint* shadow_rays)
 
 /* The scene as the light loop sees it (shading_point.cl), from the kernel arguments. */
 #if PHONGCL_ADAPTIVE
-#define SCENE_REFS {tri_verts, packet_nodes, light_soa, light_chunks, light_ranges, light_ranges_count, tolerance, \
-                    min_chunks}
+#define SCENE_REFS {tri_verts, packet_nodes, light_soa, light_chunks, light_ranges, light_ranges_count, tolerance}
 #else
 #define SCENE_REFS {tri_verts, packet_nodes, light_soa, light_chunks}
 #endif
 
 /* The extra kernel arguments of adaptive sampling, after the others (cl_renderer.cpp binds them): the light ranges,
-   their count, the tolerance, the chunks before the first test and, for shade, the samples visited per pixel. */
+   their count, the tolerance and, for shade, the samples traced per pixel. */
 #if PHONGCL_ADAPTIVE
-#define ADAPTIVE_ARGS , __global const PclLightRange *light_ranges, uint light_ranges_count, float tolerance, \
-                        uint min_chunks
+#define ADAPTIVE_ARGS , __global const PclLightRange *light_ranges, uint light_ranges_count, float tolerance
 #else
 #define ADAPTIVE_ARGS
 #endif

@@ -9,12 +9,10 @@ typedef struct {
   __global const float* light_soa;
   uint light_chunks;
 #if PHONGCL_ADAPTIVE
-  /* adaptive.cl: the chunk range of each light, the tolerance and the chunks every light visits before its first
-     test (docs/SAMPLING.md "Adaptive sampling") */
+  /* adaptive.cl: the chunk ranges of the lights and the tolerance (docs/SAMPLING.md "Adaptive sampling") */
   __global const PclLightRange* light_ranges;
   uint light_ranges_count;
   float tolerance;
-  uint min_chunks;
 #endif
 } SceneRefs;
 

@@ -142,7 +142,8 @@ double parse_tolerance(const std::string& s, const std::string& option) {
   const auto fail = [&](const std::string& why) {
     throw UsageError(
         option + " " + s + ": " + why +
-        " (the largest estimated error a light may stop at, in linear radiance, e.g. 1e-3; 0: never stop)");
+        " (the estimated error below which the cells along a shadow edge are not traced, in linear radiance, e.g. "
+        "1e-3; 0: follow every edge)");
   };
   if (s.empty()) fail("expected a number");
   char* end = nullptr;

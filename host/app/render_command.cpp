@@ -153,7 +153,13 @@ int run_render(const RenderArgs& a, const Invocation& inv) {
                     c.sampling.c_str(), c.scene_samples, c.chosen, c.slope, c.predicted_rmse);
     }
   }
-  if (adaptive) make_adaptive(prepared.packed, prepared.lights, *adaptive);
+  if (adaptive) {
+    make_adaptive(prepared.packed, prepared.lights, *adaptive);
+    if (has_sampled_lights(scene) && !has_adaptive_lights(prepared.lights))
+      warn("--adaptive does nothing: no light of " + a.scene + " is sampled on a k x k grid with k >= " +
+           std::to_string(2 * PCL_LATTICE_CELL) + " (grid or stratified rect, disk and triangle lights; "
+           "docs/SAMPLING.md \"Adaptive sampling\")");
+  }
 
   StatsReport report;
   report.command = inv.command_line;
@@ -261,8 +267,8 @@ CLI::App* add_render_command(CLI::App& app, CommandAction& action) {
                   "render only the window X,Y,W,H of the full image (output W x H, the same pixels)");
   add_sampling_options(*sub, a->scene_options);
   sub->add_option("--adaptive", a->adaptive,
-                  "adaptive light sampling: each light stops where its estimated error is below TOL (>= 0; "
-                  "docs/SAMPLING.md)")
+                  "adaptive shadow rays: trace probes and the cells near a visibility change; TOL > 0 also skips "
+                  "the cells near a change where the estimated error is below TOL (>= 0; docs/SAMPLING.md)")
       ->type_name("TOL");
   sub->add_option("--stats", a->stats, "write render statistics as JSON");
   sub->add_option("--reference", a->reference,

@@ -81,7 +81,7 @@ SweepPoint sweep_adaptive_point(ClRenderer& renderer, const std::filesystem::pat
   pt.sampling = "adaptive";
   pt.tolerance = tolerance;
   const AdaptiveStats a = time_point(renderer, p, o, reference, pt).adaptive;
-  // The samples column: the mean samples visited per lit pixel and light.
+  // The samples column: the mean samples whose ray was traced, per lit pixel and light.
   if (a.lit_pixels > 0 && a.lights > 0)
     pt.samples_requested = static_cast<std::uint32_t>(std::lround(
         static_cast<double>(a.samples_visited) / static_cast<double>(a.lit_pixels) / static_cast<double>(a.lights)));

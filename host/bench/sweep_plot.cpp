@@ -117,7 +117,7 @@ void write_sweep_plot(const std::vector<SweepPoint>& pts, const fs::path& png, c
       const double slope = fitted_slope(pts, patterns[k]);
       char label[128];
       if (patterns[k] == "adaptive")  // x is the mean of the samples it visited: no power law in the scene's count
-        std::snprintf(label, sizeof label, "adaptive (x: mean samples visited)");
+        std::snprintf(label, sizeof label, "adaptive (x: mean samples traced)");
       else if (std::isnan(slope))
         std::snprintf(label, sizeof label, "%s", patterns[k].c_str());
       else

@@ -256,12 +256,11 @@ std::size_t buffer_bytes(const std::vector<T>& v) {
 }
 
 // The trailing arguments of the kernels with PHONGCL_ADAPTIVE (kernels/phongcl.cl ADAPTIVE_ARGS): the light ranges,
-// their count, the tolerance and the chunks before the first test, from argument `first` on.
+// their count and the tolerance, from argument `first` on.
 void bind_adaptive(cl::Kernel& k, cl_uint first, const PackedScene& s, const DeviceScene& d) {
   set_arg(k, first, d.light_ranges);
   set_arg(k, first + 1, static_cast<cl_uint>(s.light_ranges.size()));
   set_arg(k, first + 2, static_cast<cl_float>(s.adaptive_tolerance));
-  set_arg(k, first + 3, static_cast<cl_uint>(s.adaptive_min_chunks));
 }
 
 // Stage: gouraud vertex lighting, once per render (nothing without gouraud objects). Returns its shadow rays.
@@ -326,7 +325,7 @@ cl::Event shade_stage(cl::CommandQueue& q, const cl::Program& prog, const Packed
                       band.rays);
   if (s.features.adaptive) {
     bind_adaptive(k, 19, s, d);
-    set_arg(k, 23, band.samples);
+    set_arg(k, 22, band.samples);
   }
   return launch_band(q, k, s, rows, opt);
 }
@@ -502,11 +501,11 @@ Image ClRenderer::render(const PackedScene& s, const LaunchOptions& opt, RenderS
   if (s.features.adaptive) {
     stats.adaptive.on = true;
     stats.adaptive.tolerance = s.adaptive_tolerance;
-    stats.adaptive.min_chunks = s.adaptive_min_chunks;
     stats.adaptive.full_samples_per_pixel = 0;
+    stats.adaptive.lights = s.adaptive_scene_lights;
     for (const PclLightRange& r : s.light_ranges) {
       stats.adaptive.full_samples_per_pixel += r.samples;
-      stats.adaptive.lights += r.exact ? r.samples : 1;
+      if (r.lattice != 0) ++stats.adaptive.adapted_lights;
     }
   }
   return out;

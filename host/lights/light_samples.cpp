@@ -246,6 +246,10 @@ ExpandedLights expand_lights(const Scene& scene) {
       }
     }
     out.samples_used.push_back(used);
+    const bool square_grid = l.type == LightType::area && l.shape != LightShape::mesh &&
+                             (l.sampling == Sampling::grid || l.sampling == Sampling::stratified);
+    const auto k = static_cast<std::uint32_t>(std::lround(std::sqrt(static_cast<double>(used))));
+    out.grid_k.push_back(square_grid && k * k == used ? k : 0u);
   }
   return out;
 }

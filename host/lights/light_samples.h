@@ -33,6 +33,9 @@ struct LightSample {
 struct ExpandedLights {
   std::vector<LightSample> samples;          // in light order, each light's samples in pattern order
   std::vector<std::uint32_t> samples_used;   // per Scene::lights entry: M
+  // Per Scene::lights entry: k where its samples are a k x k grid of cells of the unit square, sample j k + i in
+  // cell (i, j) (grid and stratified rect, disk and triangle lights); else 0.
+  std::vector<std::uint32_t> grid_k;
 };
 
 ExpandedLights expand_lights(const Scene& scene);

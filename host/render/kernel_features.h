@@ -22,7 +22,7 @@ struct KernelFeatures {
   bool supersampling = false;  // render.supersampling > 1: k x k sub-sample launches per band, summed
   bool packets = true;         // kernel variant: 16-light packets (1) or the scalar light loop (0)
   bool bvh4 = true;            // kernel variant: packets traverse the 4-wide BVH (1) or the binary one (0)
-  bool adaptive = false;       // `render --adaptive TOL`: lights stop early where their error estimate allows
+  bool adaptive = false;       // `render --adaptive TOL`: shadow rays only where visibility may change
                                // (docs/SAMPLING.md "Adaptive sampling"; set by make_adaptive, never by a scene)
 
   std::vector<std::string> defines() const;  // "PHONGCL_SHADOWS=1", ...

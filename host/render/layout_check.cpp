@@ -9,7 +9,9 @@ namespace phongcl {
 static_assert(sizeof(PclBvhNode) == 32 && offsetof(PclBvhNode, first) == 12 && offsetof(PclBvhNode, bmax) == 16 &&
               offsetof(PclBvhNode, count) == 28);
 static_assert(sizeof(PclTriangle) == 16 && offsetof(PclTriangle, object) == 12);
-static_assert(sizeof(PclLightRange) == 16 && offsetof(PclLightRange, exact) == 12);
+static_assert(sizeof(PclLightRange) == 32 && offsetof(PclLightRange, lattice) == 12 &&
+              offsetof(PclLightRange, probes) == 16);
+static_assert(PCL_LATTICE_CELL * PCL_LATTICE_CELL - 1 <= PCL_PACKET, "a cell's samples besides its probe fill one chunk");
 static_assert(sizeof(PclObject) == 64 && offsetof(PclObject, shininess) == 48 &&
               offsetof(PclObject, vertex_colors) == 56);
 static_assert(sizeof(PclLight) == 64 && offsetof(PclLight, axis) == 32 && offsetof(PclLight, cone_k) == 48 &&

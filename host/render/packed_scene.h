@@ -39,7 +39,7 @@ struct PackedScene {
   // their ranges, the tolerance and the chunks before a light's first test. Empty and unused otherwise.
   std::vector<PclLightRange> light_ranges;
   float adaptive_tolerance = 0.0f;
-  std::uint32_t adaptive_min_chunks = 0;
+  std::uint32_t adaptive_scene_lights = 0;  // the scene's lights (each single-sample light one)
   std::vector<std::uint32_t> gouraud_vertices;      // render vertices of gouraud objects
   std::vector<std::uint32_t> gouraud_vertex_object; // their object
   std::vector<std::uint32_t> gouraud_slot;          // per render vertex: index into gouraud_vertices (or ~0u)

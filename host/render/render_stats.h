@@ -21,8 +21,8 @@ struct RankStats {
 struct AdaptiveStats {
   bool on = false;
   double tolerance = 0;
-  std::uint32_t min_chunks = 0;
-  std::uint64_t lights = 0;                  // lights with samples (each single-sample light one)
+  std::uint64_t lights = 0;                  // the scene's lights (each single-sample light one)
+  std::uint64_t adapted_lights = 0;          // those whose rays adapt (sampled on a grid)
   std::uint64_t full_samples_per_pixel = 0;  // the samples of every light: what a pixel visits without stopping
   std::uint64_t samples_visited = 0, lit_pixels = 0;
 };

@@ -54,7 +54,8 @@ std::string stats_json(const StatsReport& r) {
     j["seconds"]["gather"] = s.gather_seconds;
   }
   if (s.adaptive.on) {
-    // Adaptive light sampling (docs/SAMPLING.md "Adaptive sampling"): what the shade stage's lit pixels visited.
+    // Adaptive shadow rays (docs/SAMPLING.md "Adaptive sampling"): the samples whose ray the shade stage's lit pixels
+    // traced ("samples_visited").
     const AdaptiveStats& a = s.adaptive;
     const double pixels = static_cast<double>(a.lit_pixels);
     const double per_pixel = pixels > 0 ? static_cast<double>(a.samples_visited) / pixels : 0.0;
@@ -62,8 +63,8 @@ std::string stats_json(const StatsReport& r) {
     const double fraction =
         a.full_samples_per_pixel > 0 ? per_pixel / static_cast<double>(a.full_samples_per_pixel) : 0.0;
     j["adaptive"] = {{"tolerance", a.tolerance},
-                     {"min_chunks", a.min_chunks},
                      {"lights", a.lights},
+                     {"adapted_lights", a.adapted_lights},
                      {"lit_pixels", a.lit_pixels},
                      {"samples_visited", a.samples_visited},
                      {"full_samples_per_pixel", a.full_samples_per_pixel},

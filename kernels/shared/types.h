@@ -102,14 +102,20 @@ typedef struct {
 #define PCL_LF_COUNT 16
 #define PCL_PACKET 16
 
-/* With PHONGCL_ADAPTIVE (docs/SAMPLING.md "Adaptive sampling"): the chunks of one light, or of every single-sample
-   light together, in the order the light loop visits them (host/render/adaptive_lights.cpp). */
+/* With PHONGCL_ADAPTIVE (docs/SAMPLING.md "Adaptive sampling"): the chunks of one light sampled on a grid, or of
+   every other light together, in the order the light loop visits them (host/render/adaptive_lights.cpp). */
 typedef struct {
   pcl_uint first;   /* first chunk */
   pcl_uint chunks;  /* number of chunks */
   pcl_uint samples; /* valid lanes in them: the light's M */
-  pcl_uint exact;   /* 1: always every chunk (the single-sample lights), 0: may stop early */
-} PclLightRange;    /* 16 bytes */
+  pcl_uint lattice; /* h, the side of the light's lattice of cells (h x h cells of PCL_LATTICE_CELL^2 strata;
+                       at most PCL_LATTICE_MAX); 0: every ray is traced (the lights not sampled on a grid) */
+  pcl_uint probes;  /* the cells' probes, in the first ceil(probes / 16) chunks */
+  pcl_uint border;  /* the border probes, in the next ceil(border / 16) chunks */
+  pcl_uint pad[2];
+} PclLightRange;    /* 32 bytes */
+#define PCL_LATTICE_MAX 64
+#define PCL_LATTICE_CELL 4 /* a cell: 4 x 4 strata, its probe and one chunk of the other 15 */
 
 /* The camera of docs/FORMAT.md "Camera", precomputed on the host. Kernels work in camera-relative coordinates
    (docs/ROBUSTNESS.md): every position they get is world position - eye, rounded to float after the subtraction,

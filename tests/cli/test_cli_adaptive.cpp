@@ -16,7 +16,7 @@ TEST_F(CliAdaptive, BadTolerancesAreRefusedBeforeTheScene) {
     const CliRun r = run("render " + f.string() + " -o " + path("out.png") + " --adaptive " + bad);
     EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
     EXPECT_TRUE(contains(r.output, "--adaptive")) << r.output;
-    EXPECT_TRUE(contains(r.output, "0: never stop")) << r.output;  // the message says what is expected
+    EXPECT_TRUE(contains(r.output, "0: follow every edge")) << r.output;  // the message says what is expected
     EXPECT_FALSE(contains(r.output, "JSON")) << "the scene was read: " << r.output;
   }
   const CliRun neg = run("render " + f.string() + " -o " + path("out.png") + " --adaptive -1");
@@ -42,9 +42,10 @@ TEST_F(CliAdaptive, RendersAndReportsInStats) {
   const auto& a = j["adaptive"];
   EXPECT_DOUBLE_EQ(a["tolerance"].get<double>(), static_cast<double>(1e-3f));
   EXPECT_EQ(a["lights"], 1);
+  EXPECT_EQ(a["adapted_lights"], 1);
   EXPECT_EQ(a["full_samples_per_pixel"], 1024);
-  // Every lit pixel visits at least the first test's 16 chunks of 16 samples and at most all of them.
-  EXPECT_GE(a["mean_samples_per_pixel_per_light"].get<double>(), 256.0);
+  // Every lit pixel traces at least its cells' 64 probes (1024 samples: 8 x 8 cells) and at most every ray.
+  EXPECT_GE(a["mean_samples_per_pixel_per_light"].get<double>(), 64.0);
   EXPECT_LE(a["mean_samples_per_pixel_per_light"].get<double>(), 1024.0);
   EXPECT_GT(a["lit_pixels"].get<long>(), 0);
   EXPECT_EQ(j["nonfinite_pixels"], 0);
