@@ -83,6 +83,17 @@ class Pilot {
     return compare_images(a, ref).rmse;
   }
 
+  // The error of the scene's own draw (the light's own seed) at each of the counts, against 16 times the largest
+  // count in stratified samples of another seed (whose own error is about 16^-0.75 = 1/8 of theirs).
+  std::vector<double> own_draw_errors(const Light& light, const std::vector<std::uint32_t>& counts) {
+    const std::uint32_t most = *std::max_element(counts.begin(), counts.end());
+    const Image ref = render(light, Sampling::stratified, std::min<std::uint32_t>(max_samples, 16 * most),
+                             light.seed + 0x51ed2701u);
+    std::vector<double> out;
+    for (std::uint32_t n : counts) out.push_back(compare_images(render(light, light.sampling, n, light.seed), ref).rmse);
+    return out;
+  }
+
  private:
   ClRenderer& renderer_;
   const PreparedScene& prepared_;  // its geometry and BVH serve every pilot render
@@ -154,6 +165,22 @@ ErrorTargetPlan plan_error_target(ClRenderer& renderer, const PreparedScene& pre
       const std::uint32_t corrected = achievable(l, chosen * std::pow(share / e, 1.0 / s));
       c.predicted_rmse = e * std::pow(static_cast<double>(corrected) / chosen, s);
       chosen = corrected;
+    }
+    // Up to 1024 samples the count's steps are coarse (9, 16, 25, ... for a k x k grid) and one draw's error
+    // scatters around the mean over seeds by 10-30 % (every pixel shares the light's few points): the scene's own
+    // draw is measured at the chosen count and its achievable neighbours, and the one nearest the share kept.
+    if (seeded(l.sampling) && chosen <= 1024) {
+      std::vector<std::uint32_t> counts{achievable(l, chosen / 1.5), chosen, achievable(l, chosen * 1.5)};
+      counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+      const std::vector<double> errors = pilot.own_draw_errors(l, counts);
+      std::size_t best = 0;
+      for (std::size_t k = 1; k < counts.size(); ++k)
+        if (errors[k] > 0.0 && std::fabs(std::log(errors[k] / share)) < std::fabs(std::log(errors[best] / share)))
+          best = k;
+      if (errors[best] > 0.0) {
+        chosen = counts[best];
+        c.predicted_rmse = errors[best];
+      }
     }
     c.chosen = chosen;
     c.slope = s;
