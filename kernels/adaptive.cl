@@ -66,13 +66,28 @@ inline void dilate_cells(const ulong* in, ulong* out, uint h, ulong row_bits) {
 }
 
 #if PHONGCL_SHADOWS
+/* Shades and traces one chunk's PCL_LANES lanes and adds the contributions of the lanes that get through (*lit) to
+   the accumulators; *hidden: the active lanes that were blocked. Returns 0, and leaves *t, *lit and *hidden partly
+   unset, when no lane can add anything (chunk_terms). */
+inline int traced_chunk(const SceneRefs* s, const ShadingPoint* p, __global const float* chunk, int has_specular,
+                        lanef* acc_r, lanef* acc_g, lanef* acc_b, uint* rays, ChunkTerms* t, lanei* lit,
+                        lanei* hidden) {
+  const lanef zero = LANEF(0.0f);
+  if (!chunk_terms(p, chunk, has_specular, t)) return 0;
+  *hidden = chunk_blocked(s, p, chunk, t, t->active, rays);
+  *lit = t->active & ~*hidden;
+  *acc_r += select(zero, t->cr, *lit);
+  *acc_g += select(zero, t->cg, *lit);
+  *acc_b += select(zero, t->cb, *lit);
+  return 1;
+}
+
 /* The lighting of one lattice range at point p, added to the accumulators. */
 inline void lattice_lighting(const SceneRefs* s, const ShadingPoint* p, PclLightRange range, int has_specular,
                              lanef* acc_r, lanef* acc_g, lanef* acc_b, uint* rays, uint* traced) {
   const uint per_chunk = PCL_PACKET / PCL_LANES;
   const uint h = min(range.lattice, (uint)PCL_LATTICE_MAX);
   const ulong row_bits = h == 64u ? ~0ul : (1ul << h) - 1ul;
-  const lanef zero = LANEF(0.0f);
   __global const float* base = s->light_soa + range.first * (PCL_LF_COUNT * PCL_PACKET);
   ulong through[PCL_LATTICE_MAX], blocked[PCL_LATTICE_MAX], todo[PCL_LATTICE_MAX], done[PCL_LATTICE_MAX],
       surprise[PCL_LATTICE_MAX]; /* surprise: the cells the edges run into, traced next round (and scratch) */
@@ -88,12 +103,8 @@ inline void lattice_lighting(const SceneRefs* s, const ShadingPoint* p, PclLight
       const lanef valid = LANE_LOAD(chunk + PCL_LF_VALID * PCL_PACKET);
       *traced += count_lanes(LANE_MASK(valid != 0.0f));
       ChunkTerms t;
-      if (!chunk_terms(p, chunk, has_specular, &t)) continue;
-      const lanei hidden = chunk_blocked(s, p, chunk, &t, t.active, rays);
-      const lanei lit = t.active & ~hidden;
-      *acc_r += select(zero, t.cr, lit);
-      *acc_g += select(zero, t.cg, lit);
-      *acc_b += select(zero, t.cb, lit);
+      lanei lit, hidden;
+      if (!traced_chunk(s, p, chunk, has_specular, acc_r, acc_g, acc_b, rays, &t, &lit, &hidden)) continue;
       probe_sum += lane_sum(t.cr + t.cg + t.cb) * (1.0f / 3.0f);
       probes += count_lanes(t.active);
       mark_cells(valid, lit, t.active & hidden, through, blocked);
@@ -133,12 +144,8 @@ inline void lattice_lighting(const SceneRefs* s, const ShadingPoint* p, PclLight
         const lanef tag = LANE_LOAD(chunk + PCL_LF_VALID * PCL_PACKET);
         *traced += count_lanes(LANE_MASK(tag != 0.0f));
         ChunkTerms t;
-        if (!chunk_terms(p, chunk, has_specular, &t)) continue;
-        const lanei hidden = chunk_blocked(s, p, chunk, &t, t.active, rays);
-        const lanei lit = t.active & ~hidden;
-        *acc_r += select(zero, t.cr, lit);
-        *acc_g += select(zero, t.cg, lit);
-        *acc_b += select(zero, t.cb, lit);
+        lanei lit, hidden;
+        if (!traced_chunk(s, p, chunk, has_specular, acc_r, acc_g, acc_b, rays, &t, &lit, &hidden)) continue;
         const lanei disagrees = verdict ? (t.active & hidden) : lit;
         const lanei at = (LANE_INT(tag) - 1) >> 12, u = at & 3, v = at >> 2;
         sides |= disagrees & ((LANE_MASK(u == 0) & 1) | (LANE_MASK(u == PCL_LATTICE_CELL - 1) & 2) |

@@ -126,30 +126,36 @@ inline int chunk_terms(const ShadingPoint* p, __global const float* chunk, int h
 }
 
 #if PHONGCL_SHADOWS
-/* The lanes of `trace` whose segment from p to the light position (px, py, pz) is blocked (t in (0, 1 - 1e-4): hits
-   closer to the light than 1e-4 r are ignored), or, in `directional` lanes, whose ray along the unit (lx, ly, lz)
-   is; `front`: the lanes whose light is on the front side of Ng. The rays traced are added to *rays. Each lane
-   starts on the side of the surface its light is on; the lanes of each side form one packet with one origin
-   (packet_triangle's shared-origin form), so lanes whose lights straddle the plane of Ng trace two packets. */
-inline lanei segments_blocked(const SceneRefs* s, const ShadingPoint* p, lanef px, lanef py, lanef pz, lanef lx,
-                              lanef ly, lanef lz, lanei directional, lanei front, lanei trace, uint* rays) {
+/* The lanes of `trace` (a subset of t->active) whose shadow ray is blocked; the rays traced are added to *rays.
+   Each lane starts on the side of the surface its light is on; the lanes of each side form one packet with one
+   origin (packet_triangle's shared-origin form), so a chunk whose lights straddle the plane of Ng traces two
+   packets. */
+inline lanei chunk_blocked(const SceneRefs* s, const ShadingPoint* p, __global const float* chunk,
+                           const ChunkTerms* t, lanei trace, uint* rays) {
   lanei blocked = LANEI(0);
   if (!LANE_ANY(trace)) return blocked;
+  const float3 Ng = p->Ng;
+  const lanei front = LANE_MASK((Ng.x * t->lx + Ng.y * t->ly + Ng.z * t->lz) >= 0.0f);
   *rays += count_lanes(trace);
   lanei sides[2] = {trace & front, trace & ~front};
   float3 origins[2] = {p->origin_front, p->origin_back};
+#if PHONGCL_HAS_DIRECTIONAL
+  const lanei directional = LANE_MASK(LF(PCL_LF_KIND) == LANEF((float)PCL_LIGHT_DIRECTIONAL));
+#endif
   for (int side = 0; side < 2; ++side) {
     if (!LANE_ANY(sides[side])) continue;
     RayPacket pk;
     pk.o = origins[side];
-    pk.dx = px - pk.o.x;
-    pk.dy = py - pk.o.y;
-    pk.dz = pz - pk.o.z;
+    /* The segment origin -> light (t in (0, 1 - 1e-4): hits closer to the light than 1e-4 r are ignored), or the
+       unit direction to infinity for directional lights. */
+    pk.dx = LF(PCL_LF_PX) - pk.o.x;
+    pk.dy = LF(PCL_LF_PY) - pk.o.y;
+    pk.dz = LF(PCL_LF_PZ) - pk.o.z;
     pk.tmax = LANEF(1.0f - 1e-4f);
 #if PHONGCL_HAS_DIRECTIONAL
-    pk.dx = select(pk.dx, lx, directional);
-    pk.dy = select(pk.dy, ly, directional);
-    pk.dz = select(pk.dz, lz, directional);
+    pk.dx = select(pk.dx, t->lx, directional);
+    pk.dy = select(pk.dy, t->ly, directional);
+    pk.dz = select(pk.dz, t->lz, directional);
     pk.tmax = select(pk.tmax, LANEF(INFINITY), directional);
 #endif
     pk.ix = safe_rcp(pk.dx);
@@ -158,24 +164,6 @@ inline lanei segments_blocked(const SceneRefs* s, const ShadingPoint* p, lanef p
     blocked |= packet_occluded(s->packet_nodes, s->tri_verts, &pk, sides[side]);
   }
   return blocked;
-}
-
-/* The lanes on the front side of Ng: those whose direction to the light has Ng.l >= 0. */
-inline lanei front_lanes(const ShadingPoint* p, const ChunkTerms* t) {
-  const float3 Ng = p->Ng;
-  return LANE_MASK((Ng.x * t->lx + Ng.y * t->ly + Ng.z * t->lz) >= 0.0f);
-}
-
-/* The lanes of `trace` (a subset of t->active) whose shadow ray is blocked; the rays traced are added to *rays. */
-inline lanei chunk_blocked(const SceneRefs* s, const ShadingPoint* p, __global const float* chunk,
-                           const ChunkTerms* t, lanei trace, uint* rays) {
-#if PHONGCL_HAS_DIRECTIONAL
-  const lanei directional = LANE_MASK(LF(PCL_LF_KIND) == LANEF((float)PCL_LIGHT_DIRECTIONAL));
-#else
-  const lanei directional = LANEI(0);
-#endif
-  return segments_blocked(s, p, LF(PCL_LF_PX), LF(PCL_LF_PY), LF(PCL_LF_PZ), t->lx, t->ly, t->lz, directional,
-                          front_lanes(p, t), trace, rays);
 }
 #endif
 

@@ -10,7 +10,7 @@ static_assert(sizeof(PclBvhNode) == 32 && offsetof(PclBvhNode, first) == 12 && o
               offsetof(PclBvhNode, count) == 28);
 static_assert(sizeof(PclTriangle) == 16 && offsetof(PclTriangle, object) == 12);
 static_assert(sizeof(PclLightRange) == 32 && offsetof(PclLightRange, lattice) == 12 &&
-              offsetof(PclLightRange, probes) == 16);
+              offsetof(PclLightRange, probes) == 16 && offsetof(PclLightRange, border) == 20);
 static_assert(PCL_LATTICE_CELL * PCL_LATTICE_CELL - 1 <= PCL_PACKET, "a cell's samples besides its probe fill one chunk");
 static_assert(sizeof(PclObject) == 64 && offsetof(PclObject, shininess) == 48 &&
               offsetof(PclObject, vertex_colors) == 56);
